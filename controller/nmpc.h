@@ -42,7 +42,10 @@ struct NmpcOptions {
   double steer_rate_max_radps = 35.0 * M_PI / 180.0;  ///< |u2| bound [rad/s]
   double steer_angle_max_rad = 35.0 * M_PI / 180.0;   ///< soft |delta| bound [rad]
   double speed_min_mps = 0.0;                         ///< u1 lower bound [m/s]
-  double speed_max_mps = 3.0;                         ///< u1 upper bound [m/s]
+  /// u1 upper bound [m/s]. 2 m/s, 1.33 times the paper's 1.5 m/s: in soft soil a wheel asked
+  /// for more speed digs in rather than pulls, kappa falls, the adaptive controller asks for still
+  /// more (slip runaway; with 3 m/s every adaptive estimator ran away on `mud`).
+  double speed_max_mps = 2.0;
   double soft_penalty = 1000.0;      ///< rho, exact-penalty weight of the slack [1/rad]
   double slack_weight = 1.0;         ///< w_s, keeps the QP strictly convex [1/rad^2]
   double levenberg_marquardt = 0.0;  ///< added to the condensed Hessian's diagonal [-]

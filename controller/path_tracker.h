@@ -32,7 +32,7 @@ struct PathTrackerOptions {
   double wheelbase_m = 1.4;
   double steer_rate_max_radps = 35.0 * M_PI / 180.0;
   double steer_angle_max_rad = 35.0 * M_PI / 180.0;
-  double speed_max_mps = 3.0;
+  double speed_max_mps = 2.0;  ///< the NMPC's u1 bound, for a fair comparison [m/s]
   double sample_period_s = 0.2;
   double steer_gain_1ps = 5.0;     ///< k_delta of the steering-rate loop [1/s]
   double progress_gain_1ps = 0.5;  ///< k_s of the along-track loop [1/s]

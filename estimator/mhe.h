@@ -72,9 +72,12 @@ struct MheOptions {
   /// Hessian's diagonal (cost per unit step squared; the cost is in units of sigma^2).
   double levenberg_marquardt = 1e-4;
   /// Levenberg–Marquardt term on the step of kappa and mu [1]. It vanishes at a converged
-  /// solution, but in the real-time iteration it damps p where the window hardly observes it
-  /// (entering a turn, mu's Hessian ~ 4) and barely where it does (in a turn ~ 1e3): the
-  /// counter-measure to the heuristic the paper's Sec. 7 proposes.
+  /// solution, but in the real-time iteration, one step per sample, it acts as a random walk of
+  /// 1/sqrt(lambda) per sample on p: each sample moves p by the share H_p / (H_p + lambda) of
+  /// the Gauss–Newton step. 100 damps p where the window hardly observes it (entering a turn,
+  /// mu's Hessian ~ 4) and barely where it does (in a turn ~ 1e3): the counter-measure to the
+  /// heuristic the paper's Sec. 7 proposes. Right where the plant is the model (the kinematic
+  /// plant); for the Bullet tractor the scenario uses 1e5 (see mhe.param_damping).
   double levenberg_marquardt_params = 100.0;
   double mu_heuristic_angle_rad = 10.0 * M_PI / 180.0;  ///< |delta| counted as a turn [rad]
   int mu_heuristic_min_count = 2;     ///< turns needed to leave mu's weight alone [-]

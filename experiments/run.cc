@@ -95,7 +95,18 @@ MheOptions mheOptionsFrom(const Scenario& sc) {
   o.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
   o.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");
   o.param_min = sc.getDouble("mhe.param_min");
+  o.param_max = sc.getDouble("mhe.param_max");
   o.levenberg_marquardt_params = sc.getDouble("mhe.param_damping");
+  if (o.levenberg_marquardt_params < 0.0) {
+    // By plant. On the Bullet tractor the window's p otherwise follows what the kinematic model
+    // cannot explain (the antenna swaying 7.5 cm RMS on the roll bar over bumps, yaw kicks), and a
+    // dip of mu to 0.3 on a strip triples the NMPC's steering gain and sets it weaving. Paper
+    // scenario, 8 seeds, median strip mean: 0.28 m with 100, 0.19 m with 1e4, 0.17 m with 1e5.
+    // kappa, observed with a Hessian of 1e5-1e6 on a strip, still follows within seconds. On the
+    // kinematic plant the model is exact and the damping only slows convergence (strip median
+    // 0.062 m with 100, 0.081 m with 1e5).
+    o.levenberg_marquardt_params = sc.getString("plant") == "bullet" ? 1e5 : 100.0;
+  }
   o.mu_heuristic_factor = sc.getDouble("mhe.mu_heuristic_factor");
   o.max_qp_iterations = static_cast<int>(sc.getInt("mhe.max_qp_iterations"));
   for (double s : {o.gps_sigma_m, o.steer_angle_sigma_rad, o.wheel_speed_sigma_mps,

@@ -60,7 +60,7 @@ KeySpec choice(std::string name, std::vector<std::string> choices, std::string d
 const std::vector<KeySpec>& scenarioKeys() {
   // clang-format off
   static const std::vector<KeySpec> keys = {
-    choice("plant", {"kinematic", "bullet"}, "kinematic", "simulated tractor: the kinematic slip model of Eq. 1, or the Bullet tractor with tire-soil forces"),
+    choice("plant", {"kinematic", "bullet"}, "bullet", "simulated tractor: the kinematic slip model of Eq. 1, or the Bullet tractor with tire-soil forces"),
     choice("estimator", {"truth", "mhe", "ekf"}, "mhe", "state and slip estimator: ground truth passed through, the MHE of Sec. 3, or the EKF baseline"),
     choice("controller", {"nmpc", "pure_pursuit", "stanley"}, "nmpc", "path-tracking controller: the NMPC of Sec. 4, or the pure-pursuit or Stanley baseline"),
     integer("seed", 1, atLeast(0), "run seed; every random stream (sensor noise, terrain) is derived from it"),
@@ -118,7 +118,7 @@ const std::vector<KeySpec>& scenarioKeys() {
     real("nmpc.steer_rate_max_degps", "deg/s", 35.0, closed(1, 180), "bound on the steering rate |u2|"),
     real("nmpc.steer_angle_max_deg", "deg", 35.0, closed(1, 89), "soft bound on the steering angle |δ|"),
     real("nmpc.speed_min_mps", "m/s", 0.0, closed(-5, 10), "lower bound on the wheel speed u1"),
-    real("nmpc.speed_max_mps", "m/s", 3.0, closed(0, 10), "upper bound on the wheel speed u1"),
+    real("nmpc.speed_max_mps", "m/s", 2.0, closed(0, 10), "upper bound on the wheel speed u1 (NMPC and the baselines): above it soft soil digs the wheels in rather than pulls"),
     real("nmpc.soft_penalty", "1/rad", 1000.0, closed(0, 1e9), "exact-penalty weight on the steering-angle slack"),
     real("nmpc.levenberg_marquardt", "", 0.0, closed(0, 1e6), "Levenberg-Marquardt term added to the Gauss-Newton Hessian's diagonal"),
     integer("nmpc.integrator_steps", 1, closed(1, 100), "RK4 steps per sample interval"),
@@ -127,7 +127,8 @@ const std::vector<KeySpec>& scenarioKeys() {
 
     integer("mhe.horizon", 15, closed(2, 60), "MHE window M in sample intervals (16 nodes, 3 s at the paper's Ts)"),
     real("mhe.param_min", "", 0.2, closed(0.01, 0.99), "lower bound p_min of κ and μ in the MHE; below it the tractor is stuck or a sensor failed, not slipping"),
-    real("mhe.param_damping", "", 100.0, closed(0, 1e6), "Levenberg-Marquardt damping on the MHE's κ, μ steps; vanishes at a converged solution"),
+    real("mhe.param_max", "", 1.0, closed(1, 3), "upper bound of κ and μ in the MHE; 1 is the paper's geometric bound (no slip)"),
+    real("mhe.param_damping", "", -1.0, closed(-1, 1e9), "Levenberg-Marquardt damping on the MHE's κ, μ steps, a random walk of 1/sqrt(damping) per sample; -1 = by plant: 100 on the kinematic plant (the MHE's own model), 1e5 on the Bullet tractor"),
     real("mhe.mu_heuristic_factor", "", 10.0, closed(1, 1000), "factor on μ's arrival weight when fewer than two steering readings exceed 10 deg (Sec. 6)"),
     integer("mhe.max_qp_iterations", 50, closed(1, 10000), "iteration limit of the MHE's QP solver in one sample"),
 

@@ -53,16 +53,23 @@ SoilParams soilPreset(SoilType t) {
     case SoilType::kDryGrass:
       p.cohesion_pa = 4.0e3;
       p.friction_angle_rad = 30.0 * kDeg;
-      p.shear_modulus_m = 0.012;
+      p.shear_modulus_m = 0.005;  // firmer than the wet sward below
       p.friction_coefficient = 0.55;
       p.rolling_resistance = 0.04;
       p.draft_factor = 1.15;
       break;
     case SoilType::kWetGrass:
+      // Calibrated to the paper's field, the only measurement of it there is: the MHE's kappa
+      // stayed close to 1 (Sec. 6), "a very low influence of slip". With K = 1.5 cm and mu_s = 0.30
+      // this tractor pulling the weeder slipped 17 % on average (kappa_mean 0.83) and its slip
+      // ran away whenever the controller asked for more wheel speed. A grass sward binds the top
+      // soil with its roots, so the thrust builds over a short shear displacement: K = 0.6 cm (the
+      // firm end of Wong's range) and mu_s = 0.35 (the top of the wet-grass range) give
+      // kappa_mean 0.955 and mu_mean 0.95 in the paper scenario (seed 1, true state fed back).
       p.cohesion_pa = 2.0e3;
       p.friction_angle_rad = 18.0 * kDeg;
-      p.shear_modulus_m = 0.015;
-      p.friction_coefficient = 0.30;
+      p.shear_modulus_m = 0.006;
+      p.friction_coefficient = 0.35;
       p.rolling_resistance = 0.05;
       p.draft_factor = 1.0;
       break;

@@ -52,7 +52,7 @@ struct DrivelineOptions {
   /// Front lead: front wheels' peripheral speed exceeds the rear's by this share in 4WD [-].
   double front_lead = 0.03;
   double torque_max_nm = 1200.0;  ///< axle torque limit (traction-limited class value) [N m]
-  double pedal_lag_s = 0.15;      ///< pedal/swash-plate first-order lag [s], > 0
+  double pedal_lag_s = 0.08;  ///< swash-plate servo first-order lag [s], > 0 (0.15 let a lifted wheel overspeed the carrier 2x)
   double kp_per_mps = 0.4;        ///< wheel-speed PID: pedal per m/s of error [1/(m/s)]
   double ki_per_m = 0.6;          ///< [1/m]
   double kd_per_mps2 = 0.0;       ///< [s/m]

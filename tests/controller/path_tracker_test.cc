@@ -20,6 +20,9 @@ double meanError(PathTrackerOptions::Law law, double kappa, double mu, double ka
   const Reference ref = Reference::paperPattern();
   PathTrackerOptions o;
   o.law = law;
+  // kappa = 0.7 needs 2.14 m/s of wheel speed for the reference's 1.5 m/s: above the default
+  // bound of 2 m/s (set for soft soil, where more wheel speed digs in); this plant has no soil.
+  o.speed_max_mps = 3.0;
   PathTracker ctrl(o, ref, false);
   KinematicPlantOptions po;
   po.kappa = kappa;

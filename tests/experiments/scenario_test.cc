@@ -146,7 +146,7 @@ TEST(Scenario, ToYamlNestsEveryKeyWithItsDoc) {
 
 TEST(Scenario, ToJsonNestsTheSameValues) {
   const nlohmann::json j = Scenario::defaults().toJson();
-  EXPECT_EQ(j.at("plant"), "kinematic");
+  EXPECT_EQ(j.at("plant"), "bullet");
   EXPECT_TRUE(j.at("nmpc").at("horizon").is_number_integer());
   EXPECT_EQ(j.at("nmpc").at("horizon"), 15);
   EXPECT_EQ(j.at("nmpc").at("fixed_params"), false);
@@ -492,7 +492,7 @@ TEST(Scenario, GetRadiansConvertsDegreeKeysOnly) {
 TEST(Scenario, GettingAnUnknownKeyOrTheWrongTypeIsALogicError) {
   const Scenario d = Scenario::defaults();
   EXPECT_EQ(d.getInt("seed"), 1);
-  EXPECT_EQ(d.getString("plant"), "kinematic");
+  EXPECT_EQ(d.getString("plant"), "bullet");
   EXPECT_THROW(d.getDouble("seed"), std::logic_error);
   EXPECT_THROW(d.getInt("duration_s"), std::logic_error);
   EXPECT_THROW(d.getBool("plant"), std::logic_error);
