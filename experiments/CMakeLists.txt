@@ -13,8 +13,10 @@ add_library(ft_experiments
   scenario_keys.cc
   tune.cc
   vary_spec.cc
+  video.cc
 )
-target_link_libraries(ft_experiments PUBLIC ft_estimator ft_controller ft_render PkgConfig::YAMLCPP
+target_link_libraries(ft_experiments PUBLIC ft_estimator ft_controller ft_render ft_video
+                      PkgConfig::YAMLCPP
                       nlohmann_json::nlohmann_json)
 
 add_executable(fieldtrack main.cc)

@@ -11,6 +11,7 @@
 #include "experiments/report.h"
 #include "experiments/run.h"
 #include "experiments/tune.h"
+#include "experiments/video.h"
 #include "render/batch_figures.h"
 #include "render/figures.h"
 
@@ -29,6 +30,34 @@ void addScenarioOptions(CLI::App* app, ScenarioArgs& a) {
   app->add_option("--set", a.sets, "override a scenario key: --set key=value (repeatable)")
       ->allow_extra_args(false);
   app->add_option("--seed", a.seed, "random seed (same as --set seed=N)");
+}
+
+/// The options of `fieldtrack video` (and their defaults for `run --video`).
+struct VideoArgs {
+  ft::VideoOptions options;
+  std::string backend = "osmesa";
+};
+
+void addVideoOptions(CLI::App* app, VideoArgs& a) {
+  app->add_option("--width", a.options.width_px, "frame width [px], even")
+      ->check(CLI::Range(16, 8192));
+  app->add_option("--height", a.options.height_px, "frame height [px], even")
+      ->check(CLI::Range(16, 8192));
+  app->add_option("--fps", a.options.fps, "frames per second of simulated time")
+      ->check(CLI::Range(1.0, 240.0));
+  app->add_option("--backend", a.backend, "off-screen OpenGL: osmesa or egl (surfaceless)")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
+  app->add_option("--msaa", a.options.msaa_samples, "anti-aliasing samples per pixel (1 = none)")
+      ->check(CLI::Range(1, 16));
+}
+
+/// Renders DIR/video.mp4 from the record and says so.
+void makeVideo(const std::string& dir, VideoArgs a) {
+  a.options.backend = *ft::glBackendFromName(a.backend);
+  const ft::VideoStats v = ft::writeRunVideo(dir, a.options);
+  std::printf("wrote %s/video.mp4: %d frames %dx%d at %g fps in %.1f s (%.1f frames/s; %s)\n",
+              dir.c_str(), v.frames, a.options.width_px, a.options.height_px, a.options.fps,
+              v.total_s, v.total_s > 0 ? v.frames / v.total_s : 0.0, v.renderer.c_str());
 }
 
 ft::Scenario resolveScenario(const ScenarioArgs& a) {
@@ -54,7 +83,8 @@ int main(int argc, char** argv) {
   addScenarioOptions(run, run_args);
   run->add_option("--out", out_dir, "run directory to write")->required();
   run->add_flag("--figures", figures, "also write the paper's figures into DIR/figures");
-  run->add_flag("--video", video, "also write the video (not in this build yet)");
+  run->add_flag("--video", video, "also write the video into DIR/video.mp4 (from the record)");
+  VideoArgs run_video;
 
   ScenarioArgs bench_args;
   bool bench_json = false;
@@ -71,6 +101,13 @@ int main(int argc, char** argv) {
   CLI::App* figures_cmd = app.add_subcommand(
       "figures", "re-render the figures of a recorded run or batch from its files");
   figures_cmd->add_option("dir", figures_dir, "run directory")->required();
+
+  std::string video_dir;
+  VideoArgs video_args;
+  CLI::App* video_cmd = app.add_subcommand(
+      "video", "render the video of a recorded run (DIR/video.mp4) from its files");
+  video_cmd->add_option("dir", video_dir, "run directory")->required();
+  addVideoOptions(video_cmd, video_args);
 
   ScenarioArgs batch_args;
   ft::BatchOptions batch_options;
@@ -117,15 +154,13 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      if (video) {
-        std::cerr << "fieldtrack run: --video is not available in this build\n";
-        return 2;
-      }
       const ft::Scenario sc = resolveScenario(run_args);
       const ft::RunResult r = ft::runScenario(sc);
       ft::writeRunDirectory(out_dir, sc, r);
       if (figures) ft::writeRunFigures(out_dir);
       std::cout << ft::runReport(sc, r) << "wrote " << out_dir << "\n";
+      // The video is rendered after the closed loop, from the files just written.
+      if (video) makeVideo(out_dir, run_video);
       return 0;
     }
     if (*bench) {
@@ -173,6 +208,10 @@ int main(int argc, char** argv) {
         ft::writeRunFigures(figures_dir);
       }
       std::cout << "wrote " << figures_dir << "/figures\n";
+      return 0;
+    }
+    if (*video_cmd) {
+      makeVideo(video_dir, video_args);
       return 0;
     }
     if (*keys) {

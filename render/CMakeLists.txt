@@ -9,3 +9,31 @@ add_library(ft_render
 )
 target_include_directories(ft_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ft_render PUBLIC PkgConfig::CAIRO PRIVATE nlohmann_json::nlohmann_json)
+
+# The 3-D scene and the video (DESIGN.md section 9), a library of its own so that the figures need
+# no GL. Linking: OSMesa directly (pkg-config osmesa); libEGL is dlopen'ed at run time
+# (gl_context.h says why), so neither libGL nor libOpenGL is ever linked; of OpenCV only core,
+# imgproc, imgcodecs and videoio (Debian's per-module -dev packages ship no CMake or pkg-config
+# files, hence find_library).
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+set(FT_OPENCV_LIBRARIES)
+foreach(module core imgproc imgcodecs videoio)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  list(APPEND FT_OPENCV_LIBRARIES ${OPENCV_${module}_LIBRARY})
+endforeach()
+add_library(ft_video
+  field_scene.cc
+  gl_api.cc
+  gl_context.cc
+  gl_context_egl.cc
+  gl_context_osmesa.cc
+  run_track.cc
+  terrain_mesh.cc
+  tractor_model.cc
+  video.cc
+  video_overlay.cc
+)
+target_include_directories(ft_video PUBLIC ${PROJECT_SOURCE_DIR} ${OPENCV_INCLUDE_DIR})
+target_link_libraries(ft_video PUBLIC ft_render ft_terrain ${FT_OPENCV_LIBRARIES}
+                      PRIVATE PkgConfig::OSMESA ${CMAKE_DL_LIBS})

@@ -7,6 +7,8 @@ packages="build-essential cmake pkg-config git ca-certificates
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev coinor-libipopt-dev liblapack-dev libblas-dev
   libcairo2-dev fonts-dejavu-core libbullet-dev
+  libosmesa6-dev libegl-dev libegl-mesa0
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   slurm-wlm munge"
 
 missing=""
