@@ -71,6 +71,19 @@ RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Refere
   RunMetrics m;
   Collector e_true, e_est, xte;
   std::vector<double> beta_err, kappa_err, mu_err;
+  double kappa_abs_sum = 0, kappa_abs_window_sum = 0;
+  int kappa_strip_count = 0;
+  // Distance-weighted true kappa over the last kappa_window_s, by prefix sums over the samples.
+  std::vector<double> dist_prefix(samples.size() + 1, 0.0), kdist_prefix(samples.size() + 1, 0.0);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const SampleRecord& r = samples[k];
+    const double dt = k > 0 ? r.t_s - samples[k - 1].t_s : 0.0;
+    const double dist =
+        std::isfinite(r.truth.kappa) ? std::abs(r.truth.kappa * r.truth.u1_mps) * dt : 0.0;
+    dist_prefix[k + 1] = dist_prefix[k] + dist;
+    kdist_prefix[k + 1] = kdist_prefix[k] + (dist > 0 ? r.truth.kappa * dist : 0.0);
+  }
+  std::size_t window_first = 0;
   double kappa_num = 0, kappa_den = 0, mu_sum = 0;
   int mu_count = 0;
   double s_progress = 0.0;
@@ -99,6 +112,15 @@ RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Refere
       xte.add(d.segment, d.cross_track_true_m);
       beta_err.push_back(headingDifference(r.estimate.x(Ix::beta), r.truth.x(Ix::beta)));
       kappa_err.push_back(r.estimate.p(Ix::p_kappa) - r.truth.kappa);
+      while (window_first < k && r.t_s - samples[window_first].t_s > o.kappa_window_s + tol)
+        ++window_first;
+      const double wdist = dist_prefix[k + 1] - dist_prefix[window_first + 1];
+      if (d.segment == Segment::kStrip && std::isfinite(r.truth.kappa) && wdist > 0.0) {
+        const double kappa_window = (kdist_prefix[k + 1] - kdist_prefix[window_first + 1]) / wdist;
+        kappa_abs_sum += std::abs(r.estimate.p(Ix::p_kappa) - r.truth.kappa);
+        kappa_abs_window_sum += std::abs(r.estimate.p(Ix::p_kappa) - kappa_window);
+        ++kappa_strip_count;
+      }
       const bool turning = std::abs(r.truth.x(Ix::delta)) > o.mu_min_steer_rad;
       if (turning && std::isfinite(r.truth.mu)) {
         mu_err.push_back(r.estimate.p(Ix::p_mu) - r.truth.mu);
@@ -143,6 +165,10 @@ RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Refere
   };
   m.beta_rmse_rad = rms(beta_err);
   m.kappa_rmse = rms(kappa_err);
+  if (kappa_strip_count > 0) {
+    m.kappa_mae_strips = kappa_abs_sum / kappa_strip_count;
+    m.kappa_mae_strips_window = kappa_abs_window_sum / kappa_strip_count;
+  }
   m.mu_rmse_turns = rms(mu_err);
   if (mu_err.empty())
     m.notes.push_back("estimation.mu_rmse_turns: no scored sample with |delta| > 10 deg");

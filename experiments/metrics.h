@@ -45,31 +45,39 @@ struct SampleDerived {
 
 struct MetricsOptions {
   double scoring_start_s = 15.0;
-  double param_min = 0.0;                ///< lower physical bound of kappa, mu
-  double param_max = 1.0;                ///< upper physical bound of kappa, mu
+  double param_min = 0.0;  ///< lower physical bound of kappa, mu
+  double param_max = 1.0;  ///< upper physical bound of kappa, mu
   double steer_angle_max_rad = 35.0 * M_PI / 180.0;
   double steer_rate_max_radps = 35.0 * M_PI / 180.0;
   double mu_min_steer_rad = 10.0 * M_PI / 180.0;  ///< mu is scored only where |delta| exceeds this
-  double kappa_min_speed_mps = 0.2;      ///< kappa_mean counts only while u1 exceeds this
-  double cross_track_window_m = 5.0;     ///< nearest-point search window around the progress
+  double kappa_min_speed_mps = 0.2;               ///< kappa_mean counts only while u1 exceeds this
+  double cross_track_window_m = 5.0;  ///< nearest-point search window around the progress
+  /// Window of the smoothed true kappa that kappa_mae_strips_window compares with: the MHE's
+  /// window (M Ts), over which it estimates one kappa [s].
+  double kappa_window_s = 3.0;
 };
 
 struct RunMetrics {
   SegmentStats time_error_true, time_error_est, cross_track_true;
   double approach_duration_s = 0, approach_max_m = 0;
   double beta_rmse_rad = 0, kappa_rmse = 0;
+  /// Mean |kappa_hat - kappa_true| over the scored strip samples, against the true kappa of the
+  /// sample interval, and against its distance-weighted mean over the last kappa_window_s (the
+  /// quantity a window estimator estimates; the interval value jitters with every bump).
+  double kappa_mae_strips = std::numeric_limits<double>::quiet_NaN();
+  double kappa_mae_strips_window = std::numeric_limits<double>::quiet_NaN();
   double mu_rmse_turns = std::numeric_limits<double>::quiet_NaN();
   int param_bound_violations = 0;
-  double param_max_excess = 0;           ///< farthest an estimate left [param_min, param_max]
+  double param_max_excess = 0;  ///< farthest an estimate left [param_min, param_max]
   double truth_kappa_mean = std::numeric_limits<double>::quiet_NaN();
   double truth_mu_mean_turns = std::numeric_limits<double>::quiet_NaN();
-  int steering_angle_violations = 0;     ///< samples with |true delta| beyond the bound
-  int plan_steer_angle_violations = 0;   ///< plans with a node beyond the bound (slack > 0)
-  int plan_steer_rate_violations = 0;    ///< plans with |u2| beyond the bound
-  int qp_failures = 0;                   ///< samples whose NMPC QP did not solve
+  int steering_angle_violations = 0;    ///< samples with |true delta| beyond the bound
+  int plan_steer_angle_violations = 0;  ///< plans with a node beyond the bound (slack > 0)
+  int plan_steer_rate_violations = 0;   ///< plans with |u2| beyond the bound
+  int qp_failures = 0;                  ///< samples whose NMPC QP did not solve
   bool safe_stop = false;
   std::vector<SampleDerived> derived;
-  std::vector<std::string> notes;        ///< reasons for null metrics and notable events
+  std::vector<std::string> notes;  ///< reasons for null metrics and notable events
 };
 
 RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Reference& reference,

@@ -137,6 +137,9 @@ MetricsOptions metricsOptionsFrom(const Scenario& sc) {
   MetricsOptions o;
   o.scoring_start_s = sc.getDouble("scoring.start_s");
   o.param_min = sc.getDouble("mhe.param_min");
+  o.param_max = sc.getDouble("mhe.param_max");
+  o.kappa_window_s =
+      static_cast<double>(sc.getInt("mhe.horizon")) * sc.getDouble("sample.period_s");
   o.steer_angle_max_rad = sc.getRadians("nmpc.steer_angle_max_deg");
   o.steer_rate_max_radps = sc.getRadians("nmpc.steer_rate_max_degps");
   return o;
@@ -377,6 +380,8 @@ Json summaryJson(const Scenario& sc, const RunResult& r) {
       {"approach", {{"duration_s", m.approach_duration_s}, {"max_m", m.approach_max_m}}}};
   j["estimation"] = {{"beta_rmse_rad", number(m.beta_rmse_rad)},
                      {"kappa_rmse", number(m.kappa_rmse)},
+                     {"kappa_mae_strips", number(m.kappa_mae_strips)},
+                     {"kappa_mae_strips_window", number(m.kappa_mae_strips_window)},
                      {"mu_rmse_turns", number(m.mu_rmse_turns)},
                      {"param_bound_violations", m.param_bound_violations},
                      {"param_max_excess", m.param_max_excess}};

@@ -20,3 +20,5 @@ target_compile_definitions(batch_slurm_test PRIVATE FIELDTRACK_EXE="$<TARGET_FIL
 add_dependencies(batch_slurm_test fieldtrack)
 ft_add_test(closed_loop_mhe_test SOURCES closed_loop_mhe_test.cc LIBS ft_experiments
             LABELS accuracy)
+ft_add_test(closed_loop_bullet_test SOURCES closed_loop_bullet_test.cc LIBS ft_experiments
+            LABELS accuracy)
