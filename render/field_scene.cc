@@ -52,34 +52,51 @@ void main() { frag = vec4(mix(v_colour, u_fog_colour, v_fog), 1.0); }
 )";
 
 // The ground: per vertex, the sun's diffuse light, a brightening with height (bumps read as light
-// and shade even where the sun is flat) and a faint sward pattern that shows motion, the sheen's
-// strength; per pixel the soil texture (so patch edges stay sharp), whose alpha (wetness) scales
-// the sheen, and the fog (the skirt's vertices lie a kilometre away).
+// and shade even where the sun is flat), a faint sward pattern that shows motion, and the sheen,
+// scaled by the soil's wetness. The field's vertices carry the soil texture sampled at them
+// (render/terrain_mesh.h), so the field is shaded and fogged wholly per vertex and its fragment
+// shader only writes the interpolated colour: on llvmpipe the fragment shader is most of a frame,
+// and the per-pixel texture fetch and fog cost about a quarter of it (measured at 1280x720: 31 ms
+// against 24 ms a frame). The skirt (FT_SKIRT) has its vertices a kilometre away, so it samples
+// the texture and takes its fog per pixel; the field, drawn first, hides most of it.
 constexpr const char* kGroundVertex = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_soil;
 uniform mat4 u_view_proj;
 uniform vec3 u_sun;
 uniform vec4 u_soil_rect;
 uniform vec2 u_height_range;
+uniform vec3 u_fog_colour;
+#ifdef FT_SKIRT
 out vec2 v_uv;
 out float v_light;
 out float v_spec;
 out vec3 v_world;
+#else
+out vec3 v_colour;
+#endif
 void main() {
   vec3 n = normalize(a_normal);
   float h = clamp((a_pos.z - u_height_range.x) * u_height_range.y, 0.0, 1.0);
   float sward = 0.93 + 0.07 * sin(a_pos.x * 5.1 + 1.3 * sin(a_pos.y * 1.7)) * sin(a_pos.y * 4.3);
-  v_light = mix(0.78, 1.22, h) * sward * (0.38 + 0.80 * max(dot(n, u_sun), 0.0));
+  float light = mix(0.78, 1.22, h) * sward * (0.38 + 0.80 * max(dot(n, u_sun), 0.0));
   vec3 hv = normalize(u_sun + normalize(u_eye - a_pos));
-  v_spec = 0.30 * pow(max(dot(n, hv), 0.0), 48.0);
+  float spec = 0.30 * pow(max(dot(n, hv), 0.0), 48.0);
+#ifdef FT_SKIRT
   v_uv = (a_pos.xy - u_soil_rect.xy) * u_soil_rect.zw;
+  v_light = light;
+  v_spec = spec;
   v_world = a_pos;
+#else
+  v_colour = mix(a_soil.rgb * light + vec3(a_soil.a * spec), u_fog_colour, fogAmount(a_pos));
+#endif
   gl_Position = u_view_proj * vec4(a_pos, 1.0);
 }
 )";
 
 constexpr const char* kGroundFragment = R"(
+#ifdef FT_SKIRT
 in vec2 v_uv;
 in float v_light;
 in float v_spec;
@@ -91,10 +108,18 @@ void main() {
   vec4 s = texture(u_soil, v_uv);
   frag = vec4(mix(s.rgb * v_light + vec3(s.a * v_spec), u_fog_colour, fogAmount(v_world)), 1.0);
 }
+#else
+in vec3 v_colour;
+out vec4 frag;
+void main() { frag = vec4(v_colour, 1.0); }
+#endif
 )";
 
 // The sky: the view ray of each corner of a full-screen triangle, interpolated (it is linear in
-// screen space), its elevation mapped from the horizon's colour to the zenith's.
+// screen space), its elevation mapped from the horizon's colour to the zenith's. It is drawn last,
+// at the far plane with GL_LEQUAL and no depth writes, so it shades only the pixels that nothing
+// else covered (drawn first, under everything, it shaded every pixel of the frame, most of them
+// to be overwritten by the ground).
 constexpr const char* kSkyVertex = R"(#version 330 core
 uniform mat4 u_inv_view_proj;
 out vec3 v_dir;
@@ -103,7 +128,7 @@ void main() {
   vec4 a = u_inv_view_proj * vec4(ndc, -1.0, 1.0);
   vec4 b = u_inv_view_proj * vec4(ndc, 1.0, 1.0);
   v_dir = b.xyz / b.w - a.xyz / a.w;
-  gl_Position = vec4(ndc, 0.0, 1.0);
+  gl_Position = vec4(ndc, 1.0, 1.0);
 }
 )";
 
@@ -119,8 +144,8 @@ void main() {
 
 constexpr float kFogStart_m = 70.0f, kFogEnd_m = 220.0f;
 
-std::string withHeader(const char* body) {
-  return std::string("#version 330 core\n") + kFog + body;
+std::string withHeader(const char* body, const char* defines = "") {
+  return std::string("#version 330 core\n") + defines + kFog + body;
 }
 
 Eigen::Matrix4f perspective(double fov_y, double aspect, double n, double f) {
@@ -202,6 +227,9 @@ FieldScene::FieldScene(GlContext& context, const Terrain& terrain, const SceneOp
 
   lit_ = makeProgram(withHeader(kLitVertex).c_str(), kLitFragment);
   ground_ = makeProgram(withHeader(kGroundVertex).c_str(), withHeader(kGroundFragment).c_str());
+  constexpr const char* kSkirt = "#define FT_SKIRT 1\n";
+  skirt_ = makeProgram(withHeader(kGroundVertex, kSkirt).c_str(),
+                       withHeader(kGroundFragment, kSkirt).c_str());
   sky_ = makeProgram(kSkyVertex, kSkyFragment);
 
   // Terrain: one vertex buffer, one index buffer holding the tiles one after the other.
@@ -221,8 +249,11 @@ FieldScene::FieldScene(GlContext& context, const Terrain& terrain, const SceneOp
                           reinterpret_cast<const void*>(offsetof(TerrainVertex, p)));
   gl_.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(TerrainVertex),
                           reinterpret_cast<const void*>(offsetof(TerrainVertex, n)));
+  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(TerrainVertex),
+                          reinterpret_cast<const void*>(offsetof(TerrainVertex, soil)));
   gl_.EnableVertexAttribArray(0);
   gl_.EnableVertexAttribArray(1);
+  gl_.EnableVertexAttribArray(2);
   gl_.BindVertexArray(0);
 
   gl_.GenTextures(1, &soil_tex_);
@@ -257,7 +288,7 @@ FieldScene::~FieldScene() {
   }
   if (sky_vao_) gl_.DeleteVertexArrays(1, &sky_vao_);
   if (soil_tex_) gl_.DeleteTextures(1, &soil_tex_);
-  for (Program* p : {&lit_, &ground_, &sky_}) {
+  for (Program* p : {&lit_, &ground_, &skirt_, &sky_}) {
     if (p->id) gl_.DeleteProgram(p->id);
   }
   if (fbo_) gl_.DeleteFramebuffers(1, &fbo_);
@@ -421,18 +452,8 @@ void FieldScene::render(const SceneFrame& f) {
   gl_.Enable(GL_DEPTH_TEST);
   gl_.DepthFunc(GL_LESS);
   gl_.DepthMask(GL_TRUE);
+  // No colour clear: the sky, drawn last, fills every pixel that nothing else covered.
   gl_.Clear(GL_DEPTH_BUFFER_BIT);
-
-  // Sky: a full-screen triangle, no depth.
-  gl_.Disable(GL_DEPTH_TEST);
-  gl_.UseProgram(sky_.id);
-  const Eigen::Matrix4f inv = view_proj.inverse();
-  gl_.UniformMatrix4fv(sky_.inv_view_proj, 1, GL_FALSE, inv.data());
-  gl_.Uniform3f(sky_.horizon, horizon.x(), horizon.y(), horizon.z());
-  gl_.Uniform3f(sky_.zenith, zenith.x(), zenith.y(), zenith.z());
-  gl_.BindVertexArray(sky_vao_);
-  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
-  gl_.Enable(GL_DEPTH_TEST);
 
   auto common = [&](const Program& p) {
     gl_.UseProgram(p.id);
@@ -443,16 +464,20 @@ void FieldScene::render(const SceneFrame& f) {
     gl_.Uniform3f(p.fog_colour, horizon.x(), horizon.y(), horizon.z());
   };
 
-  // Terrain: the tiles inside the frustum, neighbours in the index buffer merged into one draw.
-  common(ground_);
+  // Terrain: the tiles inside the frustum, neighbours in the index buffer merged into one draw;
+  // then the skirt (the last tile) beneath them, textured and fogged per pixel.
+  const float range = std::max(1e-3f, mesh_.max_height_m - mesh_.min_height_m);
+  auto ground = [&](const Program& p) {
+    common(p);
+    gl_.Uniform1i(p.soil, 0);
+    gl_.Uniform4f(p.soil_rect, mesh_.soil_origin.x(), mesh_.soil_origin.y(),
+                  1.0f / (mesh_.soil_cols * mesh_.soil_cell_m),
+                  1.0f / (mesh_.soil_rows * mesh_.soil_cell_m));
+    gl_.Uniform2f(p.height_range, mesh_.min_height_m, 1.0f / range);
+  };
+  ground(ground_);
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, soil_tex_);
-  gl_.Uniform1i(ground_.soil, 0);
-  gl_.Uniform4f(ground_.soil_rect, mesh_.soil_origin.x(), mesh_.soil_origin.y(),
-                1.0f / (mesh_.soil_cols * mesh_.soil_cell_m),
-                1.0f / (mesh_.soil_rows * mesh_.soil_cell_m));
-  const float range = std::max(1e-3f, mesh_.max_height_m - mesh_.min_height_m);
-  gl_.Uniform2f(ground_.height_range, mesh_.min_height_m, 1.0f / range);
   gl_.BindVertexArray(terrain_gl_.vao);
   tiles_drawn_ = 0;
   std::uint32_t run_first = 0, run_count = 0;
@@ -462,12 +487,18 @@ void FieldScene::render(const SceneFrame& f) {
                      reinterpret_cast<const void*>(static_cast<std::size_t>(run_first) * 4));
     run_count = 0;
   };
-  for (const TerrainTile& t : mesh_.tiles) {
+  const std::size_t field_tiles = mesh_.tiles.size() - 1;
+  for (std::size_t i = 0; i <= field_tiles; ++i) {
+    const TerrainTile& t = mesh_.tiles[i];
     if (outsideFrustum(view_proj, t.box)) {
       flush();
       continue;
     }
     ++tiles_drawn_;
+    if (i == field_tiles) {  // the skirt
+      flush();
+      ground(skirt_);
+    }
     const bool coarse = t.box.exteriorDistance(eye) > lod_distance_m_;
     const std::uint32_t first = coarse ? t.coarse_first_index : t.first_index;
     const std::uint32_t count = coarse ? t.coarse_index_count : t.index_count;
@@ -501,6 +532,20 @@ void FieldScene::render(const SceneFrame& f) {
     gl_.DrawArrays(GL_TRIANGLES, 0, meshes[i]->count);
   }
   gl_.BindVertexArray(0);
+
+  // The sky, last: where the depth is still the cleared far plane.
+  gl_.DepthFunc(GL_LEQUAL);
+  gl_.DepthMask(GL_FALSE);
+  gl_.UseProgram(sky_.id);
+  const Eigen::Matrix4f inv = view_proj.inverse();
+  gl_.UniformMatrix4fv(sky_.inv_view_proj, 1, GL_FALSE, inv.data());
+  gl_.Uniform3f(sky_.horizon, horizon.x(), horizon.y(), horizon.z());
+  gl_.Uniform3f(sky_.zenith, zenith.x(), zenith.y(), zenith.z());
+  gl_.BindVertexArray(sky_vao_);
+  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl_.BindVertexArray(0);
+  gl_.DepthMask(GL_TRUE);
+  gl_.DepthFunc(GL_LESS);
 
   // Resolve the samples into the context's output.
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);

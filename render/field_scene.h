@@ -1,12 +1,15 @@
 #pragma once
 // The 3-D scene of the video (DESIGN.md section 9), drawn with OpenGL 3.3 core shaders into a
-// multisampled framebuffer and resolved by a blit into the context's output: a sky gradient, the
-// field (render/terrain_mesh.h) lit by a low sun and shaded by height and soil, with a sheen on
-// wet ground; the tractor (render/tractor_model.h); the reference path ahead (black, dashed), the
-// true (blue) and estimated (vermillion) rear-axle trails, the GPS fixes (grey, invalid ones
-// reddish purple) as ribbons and markers lying on the ground. Colours follow render/styles.h.
-// All GL objects are made once; a frame only uploads the ribbons (into buffers that grow, never
-// shrink) and draws.
+// framebuffer of its own (multisampled when asked) and resolved by a blit into the context's
+// output: the field (render/terrain_mesh.h) lit by a low sun and shaded by height and soil, with a
+// sheen on wet ground; the tractor (render/tractor_model.h); the reference path ahead (black,
+// dashed), the true (blue) and estimated (vermillion) rear-axle trails, the GPS fixes (grey,
+// invalid ones reddish purple) as ribbons and markers lying on the ground; last, a sky gradient
+// wherever nothing else was drawn. Colours follow render/styles.h. All GL objects are made once; a
+// frame only uploads the ribbons (into buffers that grow, never shrink) and draws.
+// Cost on llvmpipe is almost all per pixel, so nothing is shaded twice where it can be helped:
+// no colour clear, the sky only where the depth is still the far plane, the field's fragment
+// shader a bare colour write (its lighting, soil and fog are per vertex).
 
 #include <Eigen/Core>
 
@@ -54,7 +57,9 @@ struct SceneFrame {
 };
 
 struct SceneOptions {
-  int msaa_samples = 4;            ///< samples per pixel, clamped to GL_MAX_SAMPLES; 1 = none
+  /// Samples per pixel, clamped to GL_MAX_SAMPLES; 1 = none. On llvmpipe 2 or 4 samples cost
+  /// more than twice a 1-sample frame; the video uses 1 and an edge blend (render/video.h).
+  int msaa_samples = 4;
   int terrain_triangles = 100000;  ///< target size of the drawn terrain mesh
   TractorGeometry tractor;         ///< the drawn tractor's dimensions
   /// Terrain tiles farther than this from the camera are drawn at their coarse level [m]
@@ -115,7 +120,7 @@ class FieldScene {
   float lod_distance_m_;
   int samples_ = 1;
   GLuint fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0;
-  Program lit_, ground_, sky_;
+  Program lit_, ground_, skirt_, sky_;
   Mesh terrain_gl_, body_gl_, front_wheel_gl_, rear_wheel_gl_, ribbons_gl_;
   GLuint sky_vao_ = 0, soil_tex_ = 0;
   std::vector<LitVertex> ribbon_vertices_;

@@ -44,7 +44,8 @@ TerrainMesh buildTerrainMesh(const Terrain& terrain, int target_triangles, int t
       TerrainVertex& v = m.vertices[static_cast<std::size_t>(j) * m.cols + i];
       v = {{static_cast<float>(x - origin.x()), static_cast<float>(y - origin.y()),
             static_cast<float>(s.height_m - origin.z())},
-           {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())}};
+           {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())},
+           {0, 0, 0, 0}};
       lo = std::min(lo, v.p[2]);
       hi = std::max(hi, v.p[2]);
     }
@@ -104,7 +105,7 @@ TerrainMesh buildTerrainMesh(const Terrain& terrain, int target_triangles, int t
     for (const auto& c :
          {Eigen::Vector2f(ex0 - pad, ey0 - pad), Eigen::Vector2f(ex1 + pad, ey0 - pad),
           Eigen::Vector2f(ex1 + pad, ey1 + pad), Eigen::Vector2f(ex0 - pad, ey1 + pad)}) {
-      m.vertices.push_back({{c.x(), c.y(), z}, {0.0f, 0.0f, 1.0f}});
+      m.vertices.push_back({{c.x(), c.y(), z}, {0.0f, 0.0f, 1.0f}, {0, 0, 0, 0}});
     }
     TerrainTile skirt;
     skirt.first_index = static_cast<std::uint32_t>(m.indices.size());
@@ -130,6 +131,28 @@ TerrainMesh buildTerrainMesh(const Terrain& terrain, int target_triangles, int t
           terrain.soilAt(x0 + (i + 0.5) * o.soil_cell_m, y0 + (j + 0.5) * o.soil_cell_m));
       std::uint8_t* t = &m.soil_rgba[(static_cast<std::size_t>(j) * m.soil_cols + i) * 4];
       for (int k = 0; k < 4; ++k) t[k] = static_cast<std::uint8_t>(std::lround(255.0f * c[k]));
+    }
+  }
+  // The texture at every vertex of the field (the skirt samples it per pixel): bilinear between
+  // texel centres, clamped at the edges, as GL_LINEAR with GL_CLAMP_TO_EDGE.
+  const std::size_t field_vertices = static_cast<std::size_t>(m.cols) * m.rows;
+  for (std::size_t k = 0; k < field_vertices; ++k) {
+    TerrainVertex& v = m.vertices[k];
+    const float u = (v.p[0] - m.soil_origin.x()) / m.soil_cell_m - 0.5f;
+    const float w = (v.p[1] - m.soil_origin.y()) / m.soil_cell_m - 0.5f;
+    const int i0 = static_cast<int>(std::floor(u)), j0 = static_cast<int>(std::floor(w));
+    const float fu = u - i0, fw = w - j0;
+    auto texel = [&](int i, int j, int c) {
+      i = std::clamp(i, 0, m.soil_cols - 1);
+      j = std::clamp(j, 0, m.soil_rows - 1);
+      return static_cast<float>(
+          m.soil_rgba[(static_cast<std::size_t>(j) * m.soil_cols + i) * 4 + c]);
+    };
+    for (int c = 0; c < 4; ++c) {
+      const float a = texel(i0, j0, c) + fu * (texel(i0 + 1, j0, c) - texel(i0, j0, c));
+      const float b = texel(i0, j0 + 1, c) + fu * (texel(i0 + 1, j0 + 1, c) - texel(i0, j0 + 1, c));
+      v.soil[c] =
+          static_cast<std::uint8_t>(std::lround(std::clamp(a + fw * (b - a), 0.0f, 255.0f)));
     }
   }
   return m;

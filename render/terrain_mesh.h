@@ -4,7 +4,10 @@
 // cut into square tiles so that the renderer draws only those inside the view frustum. Heights and
 // normals come from the terrain's own bilinear query, so the drawn ground is the simulated one.
 // The soil map becomes a small RGBA texture (colour, and wetness in alpha for the sheen of mud and
-// wet grass), sampled per pixel so patch edges stay sharp whatever the mesh resolution.
+// wet grass), and the same texture sampled at every vertex: the field is shaded per vertex from
+// it (on llvmpipe the texture fetch per pixel cost a quarter of a frame; the mesh's 0.35 m cells
+// are finer than the 0.5 m soil cells, so patch edges are as sharp as with bilinear filtering),
+// the skirt beyond the field per pixel from the texture.
 // Positions are relative to the terrain's origin() (the field's centre), in float.
 
 #include <Eigen/Geometry>
@@ -16,10 +19,12 @@
 
 namespace ft {
 
-/// A terrain vertex: position relative to the origin, unit normal.
+/// A terrain vertex: position relative to the origin, unit normal, and the soil texture sampled
+/// (bilinearly, as GL_LINEAR would) at the vertex: RGB and wetness, 0-255.
 struct TerrainVertex {
   float p[3];
   float n[3];
+  std::uint8_t soil[4];
 };
 
 /// A tile: two contiguous ranges of the index buffer, all of its cells and a coarse level with

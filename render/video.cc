@@ -3,11 +3,13 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 namespace ft {
 namespace {
@@ -23,18 +25,9 @@ bool environmentSaysSingleThread() {
   return v != nullptr && std::strcmp(v, "1") == 0;
 }
 
-/// Bottom-up RGBA to top-down BGRA with opaque alpha, in one pass over the pixels.
-void flipToBgra(const std::uint8_t* rgba, int width, int height, cv::Mat& bgra) {
-  for (int y = 0; y < height; ++y) {
-    const auto* src = reinterpret_cast<const std::uint32_t*>(
-        rgba + static_cast<std::size_t>(height - 1 - y) * width * 4);
-    auto* dst = bgra.ptr<std::uint32_t>(y);
-    for (int x = 0; x < width; ++x) {
-      const std::uint32_t v = src[x];  // little-endian: 0xAABBGGRR
-      dst[x] =
-          (v & 0x0000FF00u) | ((v & 0x000000FFu) << 16) | ((v & 0x00FF0000u) >> 16) | 0xFF000000u;
-    }
-  }
+/// One pixel 0xAABBGGRR (RGBA bytes, little-endian) as 0xFFRRGGBB (BGRA bytes), opaque.
+inline std::uint32_t rgbaToBgra(std::uint32_t v) {
+  return (v & 0x0000FF00u) | ((v & 0x000000FFu) << 16) | ((v & 0x00FF0000u) >> 16) | 0xFF000000u;
 }
 
 double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
@@ -42,6 +35,132 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 }
 
 }  // namespace
+
+void flipToBgra(const std::uint8_t* rgba, int width, int height, cv::Mat& bgra) {
+  for (int y = 0; y < height; ++y) {
+    const auto* src = reinterpret_cast<const std::uint32_t*>(
+        rgba + static_cast<std::size_t>(height - 1 - y) * width * 4);
+    auto* dst = bgra.ptr<std::uint32_t>(y);
+    for (int x = 0; x < width; ++x) dst[x] = rgbaToBgra(src[x]);
+  }
+}
+
+// The edge blend, after the idea of FXAA (Lottes 2009), on the CPU: for each pixel whose luma
+// differs from its 4 neighbours' by more than a threshold, the edge's direction (horizontal or
+// vertical, from the second differences of the 3x3 luma), the neighbour across the edge (the
+// steeper side), then a walk along the edge, up to kSearch pixels each way, to where the pair's
+// mean luma leaves the edge's; the pixel takes from its neighbour across the edge the share
+// that the nearer end's distance says (0.5 at the end of a stair step, 0 in its middle), or the
+// sub-pixel share that its contrast with the 3x3 mean says, whichever is larger.
+void flipToBgraAntiAliased(const std::uint8_t* rgba, int width, int height, cv::Mat& bgra,
+                           std::vector<std::uint8_t>& luma) {
+  constexpr int kSearch = 8;
+  const auto* px = reinterpret_cast<const std::uint32_t*>(rgba);
+  // Pixel (x, y), y counted from the top, of the bottom-up source.
+  auto at = [&](int x, int y) { return px[static_cast<std::size_t>(height - 1 - y) * width + x]; };
+  luma.resize(static_cast<std::size_t>(width) * (height + 1));
+  // The last row of the scratch holds the flags of the row in hand.
+  const auto flags = luma.begin() + static_cast<std::ptrdiff_t>(width) * height;
+  for (int y = 0; y < height; ++y) {
+    std::uint8_t* l = &luma[static_cast<std::size_t>(y) * width];
+    const std::uint32_t* src = &px[static_cast<std::size_t>(height - 1 - y) * width];
+    for (int x = 0; x < width; ++x) {
+      const std::uint32_t v = src[x];  // 0xAABBGGRR
+      l[x] = static_cast<std::uint8_t>(
+          (77u * (v & 0xFFu) + 151u * ((v >> 8) & 0xFFu) + 28u * ((v >> 16) & 0xFFu)) >> 8);
+    }
+  }
+  auto L = [&](int x, int y) -> int { return luma[static_cast<std::size_t>(y) * width + x]; };
+  std::fill(flags, flags + width, std::uint8_t{0});
+  for (int y = 0; y < height; ++y) {
+    auto* dst = bgra.ptr<std::uint32_t>(y);
+    const std::uint32_t* src = &px[static_cast<std::size_t>(height - 1 - y) * width];
+    if (y == 0 || y == height - 1) {
+      for (int x = 0; x < width; ++x) dst[x] = rgbaToBgra(src[x]);
+      continue;
+    }
+    const std::uint8_t* ln = &luma[static_cast<std::size_t>(y - 1) * width];
+    const std::uint8_t* lm = &luma[static_cast<std::size_t>(y) * width];
+    const std::uint8_t* ls = &luma[static_cast<std::size_t>(y + 1) * width];
+    // Three passes a row, the first two vectorised by the compiler: the plain copy, a flag for
+    // the pixels whose contrast calls for the blend (a few in a hundred), then the blend of those.
+    for (int x = 0; x < width; ++x) dst[x] = rgbaToBgra(src[x]);
+    std::uint8_t* flag = &*flags;
+    for (int x = 1; x + 1 < width; ++x) {
+      const std::uint8_t hi =
+          std::max(std::max(std::max(lm[x], ln[x]), std::max(ls[x], lm[x - 1])), lm[x + 1]);
+      const std::uint8_t lo =
+          std::min(std::min(std::min(lm[x], ln[x]), std::min(ls[x], lm[x - 1])), lm[x + 1]);
+      const int r = hi - lo;
+      flag[x] = static_cast<std::uint8_t>(r >= 24 && 6 * r >= hi);
+    }
+    for (int x = 1; x + 1 < width; ++x) {
+      if (x + 8 < width) {
+        std::uint64_t eight;
+        std::memcpy(&eight, flag + x, 8);
+        if (eight == 0) {
+          x += 7;
+          continue;
+        }
+      }
+      if (!flag[x]) continue;
+      const int m = lm[x], n = ln[x], s = ls[x], w = lm[x - 1], e = lm[x + 1];
+      const int hi = std::max({m, n, s, w, e}), lo = std::min({m, n, s, w, e});
+      const int range = hi - lo;
+      const int nw = ln[x - 1], ne = ln[x + 1], sw = ls[x - 1], se = ls[x + 1];
+      const int horizontal =
+          2 * std::abs(n + s - 2 * m) + std::abs(ne + se - 2 * e) + std::abs(nw + sw - 2 * w);
+      const int vertical =
+          2 * std::abs(w + e - 2 * m) + std::abs(nw + ne - 2 * n) + std::abs(sw + se - 2 * s);
+      const bool horz = horizontal >= vertical;  // the edge runs along the row
+      // The neighbour across the edge, and the step along it.
+      const int a = horz ? n : w, b = horz ? s : e;
+      const bool first = std::abs(a - m) >= std::abs(b - m);
+      const int px_off = horz ? 0 : (first ? -1 : 1), py_off = horz ? (first ? -1 : 1) : 0;
+      const int other = first ? a : b;
+      const int edge2 = m + other;  // twice the edge's luma
+      const int gradient = std::abs(other - m);
+      int ends[2] = {kSearch, kSearch};
+      int end_luma2[2] = {edge2, edge2};
+      for (int dir = 0; dir < 2; ++dir) {
+        const int step = dir == 0 ? -1 : 1;
+        for (int i = 1; i <= kSearch; ++i) {
+          const int qx = horz ? x + step * i : x, qy = horz ? y : y + step * i;
+          if (qx < 0 || qx >= width || qy < 0 || qy >= height || qx + px_off < 0 ||
+              qx + px_off >= width || qy + py_off < 0 || qy + py_off >= height) {
+            ends[dir] = i;
+            break;
+          }
+          const int pair2 = L(qx, qy) + L(qx + px_off, qy + py_off);
+          if (2 * std::abs(pair2 - edge2) >= gradient) {  // |mean - edge| >= gradient / 4
+            ends[dir] = i;
+            end_luma2[dir] = pair2;
+            break;
+          }
+        }
+      }
+      const int nearer = ends[0] <= ends[1] ? 0 : 1;
+      const bool centre_below = 2 * m < edge2;
+      const bool right_side = (end_luma2[nearer] - edge2 < 0) != centre_below;
+      double share =
+          right_side ? 0.5 - static_cast<double>(ends[nearer]) / (ends[0] + ends[1]) : 0.0;
+      // Sub-pixel aliasing: a pixel unlike the mean of its 3x3.
+      const double mean = (2.0 * (n + s + w + e) + (nw + ne + sw + se)) / 12.0;
+      const double o1 = std::min(1.0, std::abs(mean - m) / range);
+      const double o2 = (-2.0 * o1 + 3.0) * o1 * o1;
+      share = std::max(share, 0.75 * o2 * o2);
+      const std::uint32_t c = src[x], o = at(x + px_off, y + py_off);
+      const int k = static_cast<int>(share * 256.0 + 0.5);
+      std::uint32_t out = 0;
+      for (int ch = 0; ch < 24; ch += 8) {
+        const int cc = static_cast<int>((c >> ch) & 0xFFu),
+                  oc = static_cast<int>((o >> ch) & 0xFFu);
+        out |= static_cast<std::uint32_t>(cc + (((oc - cc) * k) >> 8)) << ch;
+      }
+      dst[x] = rgbaToBgra(out);
+    }
+  }
+}
 
 void validate(const VideoOptions& o) {
   for (int v : {o.width_px, o.height_px}) {
@@ -78,6 +197,7 @@ VideoFrameRenderer::VideoFrameRenderer(const Terrain& terrain, const RunTrack& t
   so.tractor = options_.tractor;
   scene_ = std::make_unique<FieldScene>(*context_, terrain_, so);
   bgra_.create(options_.height_px, options_.width_px, CV_8UC4);
+  luma_.resize(static_cast<std::size_t>(options_.width_px) * (options_.height_px + 1));
   bgr_.create(options_.height_px, options_.width_px, CV_8UC3);
   surface_ =
       cairo_image_surface_create_for_data(bgra_.data, CAIRO_FORMAT_ARGB32, options_.width_px,
@@ -136,8 +256,12 @@ const std::uint8_t* VideoFrameRenderer::finishScene() {
 }
 
 const cv::Mat& VideoFrameRenderer::composeFrame(double t_s) {
-  flipToBgra(scene_pixels_ ? scene_pixels_ : finishScene(), options_.width_px, options_.height_px,
-             bgra_);
+  const std::uint8_t* pixels = scene_pixels_ ? scene_pixels_ : finishScene();
+  if (options_.edge_antialiasing) {
+    flipToBgraAntiAliased(pixels, options_.width_px, options_.height_px, bgra_, luma_);
+  } else {
+    flipToBgra(pixels, options_.width_px, options_.height_px, bgra_);
+  }
   cairo_surface_mark_dirty(surface_);
   overlay_.draw(cr_, track_, now_, t_s);
   cairo_surface_flush(surface_);
@@ -145,8 +269,102 @@ const cv::Mat& VideoFrameRenderer::composeFrame(double t_s) {
 }
 
 const cv::Mat& VideoFrameRenderer::bgrFrame() {
-  cv::cvtColor(bgra_, bgr_, cv::COLOR_BGRA2BGR);
+  bgrFrame(bgr_);
   return bgr_;
+}
+
+void VideoFrameRenderer::bgrFrame(cv::Mat& bgr) const {
+  cv::cvtColor(bgra_, bgr, cv::COLOR_BGRA2BGR);
+}
+
+VideoEncoder::VideoEncoder(const std::string& path, int width_px, int height_px, double fps,
+                           bool threaded)
+    : path_(path) {
+  writer_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps,
+               cv::Size(width_px, height_px), true);
+  if (!writer_.isOpened()) {
+    throw std::runtime_error("video: cannot open " + path +
+                             " for H.264 (fourcc avc1) through OpenCV's FFmpeg backend");
+  }
+  for (cv::Mat& m : slots_) m.create(height_px, width_px, CV_8UC3);
+  if (threaded) worker_ = std::thread([this] { work(); });
+}
+
+VideoEncoder::~VideoEncoder() {
+  try {
+    close();
+  } catch (const std::exception&) {  // reported by close() to a caller that asks
+  }
+}
+
+double VideoEncoder::write(cv::Mat& m) {
+  using Clock = std::chrono::steady_clock;
+  const auto a = Clock::now();
+  writer_.write(m);
+  return seconds(a, Clock::now());
+}
+
+void VideoEncoder::work() {
+  int slot = 0;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [&] { return filled_[slot] || stop_; });
+    if (!filled_[slot]) return;  // stopped, and every queued frame written
+    lock.unlock();
+    bool ok = true;
+    double s = 0.0;
+    try {
+      s = write(slots_[slot]);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    lock.lock();
+    encode_s_ += s;
+    if (!ok) failed_ = true;
+    filled_[slot] = false;
+    changed_.notify_all();
+    slot ^= 1;
+  }
+}
+
+cv::Mat& VideoEncoder::frame() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return !filled_[next_]; });
+  if (failed_) throw std::runtime_error("video: cannot write a frame to " + path_);
+  return slots_[next_];
+}
+
+void VideoEncoder::submit() {
+  if (!worker_.joinable()) {
+    encode_s_ += write(slots_[next_]);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    filled_[next_] = true;
+    next_ ^= 1;
+  }
+  changed_.notify_all();
+}
+
+void VideoEncoder::close() {
+  if (closed_) return;
+  closed_ = true;
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    worker_.join();
+  }
+  writer_.release();
+  if (failed_) throw std::runtime_error("video: cannot write a frame to " + path_);
+}
+
+double VideoEncoder::encodeSeconds() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return encode_s_;
 }
 
 VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const VideoOptions& options,
@@ -154,13 +372,8 @@ VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const Video
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   VideoFrameRenderer r(terrain, track, options);
-  cv::VideoWriter writer;
-  writer.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), options.fps,
-              cv::Size(options.width_px, options.height_px), true);
-  if (!writer.isOpened()) {
-    throw std::runtime_error("video: cannot open " + path +
-                             " for H.264 (fourcc avc1) through OpenCV's FFmpeg backend");
-  }
+  VideoEncoder encoder(path, options.width_px, options.height_px, options.fps,
+                       !(options.single_thread || environmentSaysSingleThread()));
   VideoStats stats;
   stats.renderer = r.context().renderer();
   const double t0 = track.startTime();
@@ -172,15 +385,14 @@ VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const Video
     r.finishScene();
     const auto b = Clock::now();
     r.composeFrame(t);
-    const cv::Mat& bgr = r.bgrFrame();
+    r.bgrFrame(encoder.frame());
+    encoder.submit();
     const auto c = Clock::now();
-    writer.write(bgr);
-    const auto d = Clock::now();
     stats.scene_s += seconds(a, b);
     stats.overlay_s += seconds(b, c);
-    stats.encode_s += seconds(c, d);
   }
-  writer.release();
+  encoder.close();
+  stats.encode_s = encoder.encodeSeconds();
   stats.frames = frames;
   stats.total_s = seconds(start, Clock::now());
   return stats;

@@ -8,8 +8,14 @@
 #include <memory>
 #include <string>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <vector>
+
 #include "render/field_scene.h"
 #include "render/gl_context.h"
+#include "render/video.h"
 
 namespace ft {
 namespace {
@@ -128,16 +134,22 @@ TEST_P(SceneTest, MudIsBrown) {
 }
 
 /// Neighbouring pixels along the rows near the image centre whose red differs by an amount
-/// between a hard edge and noise: the blended steps an anti-aliased edge leaves.
-int blendedSteps(const std::uint8_t* img) {
+/// between a hard edge and noise: the blended steps an anti-aliased edge leaves. `red(x, y)`, y
+/// counted from the top.
+template <typename Red>
+int blendedSteps(Red red) {
   int n = 0;
   for (int y = kHeight / 2 - 30; y < kHeight / 2 + 30; ++y) {
     for (int x = 0; x + 1 < kWidth; ++x) {
-      const int d = std::abs(pixel(img, x, y).r - pixel(img, x + 1, y).r);
+      const int d = std::abs(red(x, y) - red(x + 1, y));
       if (d > 8 && d < 50) ++n;
     }
   }
   return n;
+}
+
+int blendedSteps(const std::uint8_t* img) {
+  return blendedSteps([img](int x, int y) { return pixel(img, x, y).r; });
 }
 
 TEST_P(SceneTest, MultisamplingSoftensTheTractorsEdges) {
@@ -155,6 +167,38 @@ TEST_P(SceneTest, MultisamplingSoftensTheTractorsEdges) {
     RecordProperty(i == 0 ? "blended_steps_1_sample" : "blended_steps_4_samples", steps[i]);
   }
   EXPECT_GT(steps[1], steps[0] * 3 / 2) << "1 sample: " << steps[0] << ", 4: " << steps[1];
+}
+
+// The video's default anti-aliasing (render/video.h): one sample and the edge blend on the CPU as
+// the frame is flipped. It must soften the tractor's edges as multisampling does, and leave the
+// flat parts of the image as they are.
+TEST_P(SceneTest, TheEdgeBlendSoftensTheTractorsEdges) {
+  const Terrain terrain = flatField(SoilType::kWetGrass);
+  SceneOptions o;
+  o.msaa_samples = 1;
+  FieldScene scene(*context_, terrain, o);
+  SceneFrame f = sideView(terrain, scene.tractor(), 0.0);
+  f.tractor.yaw_rad = 0.3;  // slanted edges
+  scene.render(f);
+  const std::uint8_t* img = context_->readPixels();
+  cv::Mat plain(kHeight, kWidth, CV_8UC4), blended(kHeight, kWidth, CV_8UC4);
+  std::vector<std::uint8_t> scratch;
+  flipToBgra(img, kWidth, kHeight, plain);
+  flipToBgraAntiAliased(img, kWidth, kHeight, blended, scratch);
+  const int before = blendedSteps([&](int x, int y) { return plain.at<cv::Vec4b>(y, x)[2]; });
+  const int after = blendedSteps([&](int x, int y) { return blended.at<cv::Vec4b>(y, x)[2]; });
+  RecordProperty("blended_steps_1_sample", before);
+  RecordProperty("blended_steps_edge_blend", after);
+  EXPECT_GT(after, before * 3 / 2) << "1 sample: " << before << ", edge blend: " << after;
+  // The flip is exact, and the blend changes only a few pixels in a hundred, none of them opaque.
+  EXPECT_EQ(plain.at<cv::Vec4b>(0, 0)[2], pixel(img, 0, 0).r);
+  EXPECT_EQ(plain.at<cv::Vec4b>(kHeight - 1, kWidth - 1)[0], pixel(img, kWidth - 1, kHeight - 1).b);
+  cv::Mat diff;
+  cv::absdiff(plain, blended, diff);
+  cv::Mat changed;
+  cv::cvtColor(diff, changed, cv::COLOR_BGRA2GRAY);
+  EXPECT_LT(cv::countNonZero(changed), static_cast<int>(changed.total() / 10));
+  EXPECT_EQ(cv::countNonZero(blended.reshape(1, 0).col(3) != 255), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, SceneTest,
