@@ -47,8 +47,11 @@ void addVideoOptions(CLI::App* app, VideoArgs& a) {
       ->check(CLI::Range(1.0, 240.0));
   app->add_option("--backend", a.backend, "off-screen OpenGL: osmesa or egl (surfaceless)")
       ->check(CLI::IsMember({"osmesa", "egl"}));
-  app->add_option("--msaa", a.options.msaa_samples, "anti-aliasing samples per pixel (1 = none)")
+  app->add_option("--msaa", a.options.msaa_samples,
+                  "multisamples per pixel (1 = none; on llvmpipe 2 costs as much as 4)")
       ->check(CLI::Range(1, 16));
+  app->add_flag("!--no-edge-aa", a.options.edge_antialiasing,
+                "skip the edge blend that anti-aliases a 1-sample frame on the CPU");
 }
 
 /// Renders DIR/video.mp4 from the record and says so.
