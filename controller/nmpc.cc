@@ -24,7 +24,6 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
       ref_xy_(Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, options.horizon + 1)),
       z_(options.horizon + 1, AugVec::Zero()),
       u_(options.horizon, ControlVec::Zero()),
-      H_uz0_(Eigen::MatrixXd::Zero(kNu * options.horizon, kNz)),
       dg_du1hat_(Eigen::VectorXd::Zero(kNu * options.horizon)),
       delta_base_(Eigen::VectorXd::Zero(options.horizon + 1)),
       delta_z0_(Eigen::MatrixXd::Zero(options.horizon + 1, kNz)),
@@ -70,34 +69,36 @@ void Nmpc::initialize(const AugVec& z0, double u1_guess_mps) {
   prepared_ = false;
 }
 
-void Nmpc::linearize() {
+void Nmpc::linearize(bool extend) {
   AugVec z_next;
   for (int i = 0; i <= N_; ++i) {
     if (i < N_) {
       integrator_.integrate(z_[i], u_[i], z_next, cond_.A(i), cond_.B(i));
+      if (extend && i == N_ - 1) z_[N_] = z_next;  // the shifted guess's new last state
       cond_.c(i) = z_next - z_[i + 1];
       cond_.q0(i) = cond_.Ru(i) * ControlVec(u_[i](Ix::u1) - u1_hat_prep_, u_[i](Ix::u2));
     }
     cond_.r0(i) = cond_.Rz(i).col(Ix::x) * (z_[i](Ix::x) - ref_xy_(0, i)) +
                   cond_.Rz(i).col(Ix::y) * (z_[i](Ix::y) - ref_xy_(1, i));
   }
-  cond_.condense();
+  // z0 is embedded (fixed in feedback): H is needed for the inputs only.
+  cond_.condense(true);
 }
 
 void Nmpc::prepare(bool shift) {
   if (shift) {
     for (int i = 0; i < N_; ++i) z_[i] = z_[i + 1];
     for (int i = 0; i + 1 < N_; ++i) u_[i] = u_[i + 1];
-    z_[N_] = integrator_.integrate(z_[N_ - 1], u_[N_ - 1]);
   }
-  linearize();
+  // On a shift the new last state is the integration of the last interval, which the
+  // linearization does anyway (its gap is then zero).
+  linearize(shift);
 
   const int nu = kNu * N_, n = nu + 1;
   const auto& H = cond_.H();
   qp_.H.topLeftCorner(nu, nu) = H.bottomRightCorner(nu, nu);
   qp_.H.topLeftCorner(nu, nu).diagonal().array() += options_.levenberg_marquardt;
   qp_.H(n - 1, n - 1) = options_.slack_weight;
-  H_uz0_ = H.bottomLeftCorner(nu, kNz);
   // q0_i(u1) = sqrt(w_u1) (u1_i - u1_hat), so d g / d u1_hat = -w_u1 at every u1 entry.
   dg_du1hat_.setZero();
   for (int i = 0; i < N_; ++i) dg_du1hat_(kNu * i + Ix::u1) = -options_.weight_u1;
@@ -112,7 +113,7 @@ bool Nmpc::solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w) {
   const int nu = kNu * N_, n = nu + 1;
   AugVec dz0 = z0 - z_[0];
   qp_.g.head(nu) = cond_.g().tail(nu);
-  qp_.g.head(nu).noalias() += H_uz0_ * dz0;
+  cond_.addInitialStateGradient(dz0, qp_.g.head(nu));
   qp_.g.head(nu) += dg_du1hat_ * (u1_hat_mps - u1_hat_prep_);
   qp_.g(n - 1) = options_.soft_penalty;
   for (int i = 0; i < N_; ++i) {

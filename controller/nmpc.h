@@ -113,7 +113,9 @@ class Nmpc {
   int solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterations, double tol);
 
  private:
-  void linearize();
+  // Integrates and linearizes along the guess and condenses; with `extend`, z_N is first set to
+  // the integration of the last interval.
+  void linearize(bool extend);
   bool solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w);
 
   KinematicModel model_;
@@ -130,7 +132,6 @@ class Nmpc {
   bool prepared_ = false;
 
   // Preparation products used by the feedback phase.
-  Eigen::MatrixXd H_uz0_;       // d g_u / d z0 (NU N x NZ)
   Eigen::VectorXd dg_du1hat_;   // d g_u / d u1_hat (NU N)
   Eigen::VectorXd delta_base_;  // zbar_i^delta + e_i^delta, i = 1..N
   Eigen::MatrixXd delta_z0_;    // d delta_i / d z0 (N x NZ)

@@ -43,15 +43,17 @@ void KinematicModel::fWithJacobians(const AugVec& z, const ControlVec& u, AugVec
   J_f_u(Ix::delta, Ix::u2) = 1.0;
 }
 
-void KinematicModel::fWithSensitivity(const AugVec& z, const ControlVec& u,
-                                      const Eigen::Matrix<double, kNz, kNz + kNu>& S, AugVec& zdot,
-                                      Eigen::Matrix<double, kNz, kNz + kNu>& K) const {
+namespace {
+
+// K = J_f_z S + [0 J_f_u] from the sparsity of Eq. 1, for either storage order of S and K.
+template <class Ms>
+void sensitivityProduct(double inv_l, const AugVec& z, const ControlVec& u, const Ms& S,
+                        AugVec& zdot, Ms& K) {
   const double kappa = z(Ix::kappa), mu = z(Ix::mu), delta = z(Ix::delta);
   const double u1 = u(Ix::u1);
   const double cb = std::cos(z(Ix::beta)), sb = std::sin(z(Ix::beta));
   const double t = std::tan(mu * delta);
   const double sec2 = 1.0 + t * t;
-  const double inv_l = 1.0 / wheelbase_m_;
   const double v = kappa * u1;
   zdot << v * cb, v * sb, v * t * inv_l, u(Ix::u2), 0.0, 0.0;
   constexpr int c_u1 = kNz + Ix::u1, c_u2 = kNz + Ix::u2;
@@ -67,6 +69,21 @@ void KinematicModel::fWithSensitivity(const AugVec& z, const ControlVec& u,
   K(Ix::delta, c_u2) = 1.0;
   K.row(Ix::kappa).setZero();
   K.row(Ix::mu).setZero();
+}
+
+}  // namespace
+
+void KinematicModel::fWithSensitivity(const AugVec& z, const ControlVec& u,
+                                      const Eigen::Matrix<double, kNz, kNz + kNu>& S, AugVec& zdot,
+                                      Eigen::Matrix<double, kNz, kNz + kNu>& K) const {
+  sensitivityProduct(1.0 / wheelbase_m_, z, u, S, zdot, K);
+}
+
+void KinematicModel::fWithSensitivity(
+    const AugVec& z, const ControlVec& u,
+    const Eigen::Matrix<double, kNz, kNz + kNu, Eigen::RowMajor>& S, AugVec& zdot,
+    Eigen::Matrix<double, kNz, kNz + kNu, Eigen::RowMajor>& K) const {
+  sensitivityProduct(1.0 / wheelbase_m_, z, u, S, zdot, K);
 }
 
 Vec3 KinematicModel::hState(const AugVec& z) const {

@@ -24,6 +24,8 @@ class KinematicModel {
  public:
   static constexpr int kStates = kNz;
   static constexpr int kControls = kNu;
+  /// The trailing kNp states (kappa, mu) are constant: p' = 0.
+  static constexpr int kConstantStates = kNp;
 
   /// @param wheelbase_m l, distance rear to front axle [m] (paper: 1.4 m).
   /// @param antenna_offset_m d, GPS antenna behind the rear axle [m] (paper: 0.4 m).
@@ -44,6 +46,12 @@ class KinematicModel {
   void fWithSensitivity(const AugVec& z, const ControlVec& u,
                         const Eigen::Matrix<double, kNz, kNz + kNu>& S, AugVec& zdot,
                         Eigen::Matrix<double, kNz, kNz + kNu>& K) const;
+  /// The same with row-major sensitivities (what the RK4 integrator keeps): the row updates
+  /// then run over contiguous rows.
+  void fWithSensitivity(const AugVec& z, const ControlVec& u,
+                        const Eigen::Matrix<double, kNz, kNz + kNu, Eigen::RowMajor>& S,
+                        AugVec& zdot,
+                        Eigen::Matrix<double, kNz, kNz + kNu, Eigen::RowMajor>& K) const;
 
   /// State-dependent part of Eq. 6: (GPS antenna x, y, steering angle).
   Vec3 hState(const AugVec& z) const;

@@ -15,12 +15,20 @@
 // J_i = Rz_i G_i,  H = sum J_i' J_i + sum S_i' Ru_i' Ru_i S_i,
 // g = sum J_i' (r0_i + Rz_i e_i) + sum S_i' Ru_i' q0_i.
 // Keeping the input rows apart makes them cost a 2x2 block instead of a full rank update. G_i has
-// nonzero columns only for dz_0 and du_0..du_{i-1}; the loops use that, and H is accumulated in
-// its lower triangle by one rank update of the stacked state rows. All storage is allocated in the
-// constructor; condense() does not allocate.
+// nonzero columns only for dz_0 and du_0..du_{i-1}, so the stacked state rows J = [J_0; ...; J_N]
+// form a staircase; the loops use that: G_{i+1} column by column (rows of A_i that are unit rows
+// copied), J stored transposed, H's lower triangle gathered column by column over the nodes whose
+// rows reach it, then mirrored. A controller that embeds dz_0 (fixes it in the feedback phase)
+// needs H only for the inputs: condense(true) leaves H's dz_0 rows and columns zero, saving
+// about 40% of the rank update, and addInitialStateGradient() applies the dz_0 coupling in the
+// feedback as J_u' (J_z dz_0), a few hundred flops. All storage is allocated in the constructor;
+// condense() does not allocate.
 
 #include <Eigen/Core>
 
+#include "engine/ocp/dense_kernels.h"
+
+#include <cstddef>
 #include <vector>
 
 namespace ft::ocp {
@@ -49,7 +57,7 @@ class Condensing {
         q0_(intervals, Vu::Zero()),
         G_(intervals + 1, MatZW::Zero(NZ, nw_)),
         e_(intervals + 1, Vz::Zero()),
-        J_(Eigen::MatrixXd::Zero(MaxRows * (intervals + 1), nw_)),
+        Jt_(Eigen::MatrixXd::Zero(nw_, MaxRows * (intervals + 1))),
         r_(Eigen::VectorXd::Zero(MaxRows * (intervals + 1))),
         H_(Eigen::MatrixXd::Zero(nw_, nw_)),
         g_(Eigen::VectorXd::Zero(nw_)) {}
@@ -77,38 +85,131 @@ class Condensing {
   const Mzu& B(int i) const { return B_[i]; }
   const Vz& c(int i) const { return c_[i]; }
 
-  /// Builds G_i, e_i, J_i, H (both triangles) and g from the linearization.
-  void condense() {
+  /// Builds G_i, e_i, J_i, H (both triangles) and g from the linearization. With
+  /// `fixed_initial_state`, H's rows and columns of dz_0 are left zero (see the file comment).
+  void condense(bool fixed_initial_state = false) {
     G_[0].setZero();
     G_[0].template leftCols<NZ>().setIdentity();
     e_[0].setZero();
+    // Column by column with fixed-size products: G_i has few columns, and a general matrix
+    // product's packing would cost more than the arithmetic. Rows of A_i that are unit rows
+    // (states that only integrate inputs, or constant parameters) carry G_i's row over
+    // unchanged, exactly as the product would; only the other rows take a dot product.
     for (int i = 0; i < N_; ++i) {
-      const int k = uColumn(i);  // nonzero columns of G_i: [0, k)
-      G_[i + 1].leftCols(k).noalias() = A_[i] * G_[i].leftCols(k);
+      const int k = uColumn(i);          // nonzero columns of G_i: [0, k)
+      const Mzz At = A_[i].transpose();  // a local copy (column r: row r of A_i)
+      int dense[NZ];
+      int nd = 0;
+      for (int r = 0; r < NZ; ++r) {
+        bool unit = true;
+        for (int l = 0; l < NZ; ++l) unit = unit && At(l, r) == (l == r ? 1.0 : 0.0);
+        if (!unit) dense[nd++] = r;
+      }
+      if (nd == NZ) {
+        const Mzz A = At.transpose();
+        for (int c = 0; c < k; ++c) G_[i + 1].col(c).noalias() = A * G_[i].col(c);
+      } else {
+        for (int c = 0; c < k; ++c) {
+          const Vz g = G_[i].col(c);
+          auto out = G_[i + 1].col(c);
+          out = g;
+          for (int d = 0; d < nd; ++d) out(dense[d]) = At.col(dense[d]).dot(g);
+        }
+      }
       G_[i + 1].template middleCols<NU>(k) = B_[i];
       e_[i + 1].noalias() = A_[i] * e_[i];
       e_[i + 1] += c_[i];
     }
-    // Stack every node's state rows, J = [Rz_0 G_0; ...; Rz_N G_N], then one symmetric rank
-    // update H = J' J and one product g = J' r: two large kernels instead of N + 1 small ones.
-    // The columns of node i's rows past uColumn(i) are zero from construction and never written.
+    // The state rows of every node, stacked and stored transposed, Jt = [Rz_0 G_0; ...]', and
+    // their residuals r = r0_i + Rz_i e_i. Column c of node i's rows is Rz_i G_i(:, c); the
+    // columns past uColumn(i) are zero from construction and never written.
     for (int i = 0; i <= N_; ++i) {
       const int k = uColumn(i);
-      J_.template middleRows<MaxRows>(MaxRows * i).leftCols(k).noalias() =
-          Rz_[i] * G_[i].leftCols(k);
+      const MatRZ Rz = Rz_[i];
+      for (int r = 0; r < MaxRows; ++r) {
+        const Vz row = Rz.row(r).transpose();
+        double* __restrict out = Jt_.col(MaxRows * i + r).data();
+        // A row that reads one state (a position, an angle) is a scaled row of G_i: the dot
+        // product with its zeros gives the same number.
+        int nonzeros = 0, last = 0;
+        for (int l = 0; l < NZ; ++l) {
+          if (row(l) != 0.0) {
+            ++nonzeros;
+            last = l;
+          }
+        }
+        const double* G = G_[i].data();
+        if (nonzeros == 0) {
+          for (int c = 0; c < k; ++c) out[c] = 0.0;
+        } else if (nonzeros == 1) {
+          const double v = row(last);
+          for (int c = 0; c < k; ++c) out[c] = v * G[NZ * c + last];
+        } else {
+          for (int c = 0; c < k; ++c) out[c] = row.dot(G_[i].col(c));
+        }
+      }
       r_.template segment<MaxRows>(MaxRows * i) = r0_[i];
       r_.template segment<MaxRows>(MaxRows * i).noalias() += Rz_[i] * e_[i];
     }
-    H_.setZero();
-    H_.template selfadjointView<Eigen::Lower>().rankUpdate(J_.transpose());
-    g_.noalias() = J_.transpose() * r_;
+    // H = J' J (lower triangle) and g = J' r over the staircase of J: the rows of node i are
+    // zero past uColumn(i), so column b of H gathers only the nodes with uColumn(i) > b, and
+    // each of them only over its nonzero columns. Rows of J in groups of four, as elementwise
+    // updates over contiguous columns of Jt.
+    const int rows = MaxRows * (N_ + 1);
+    const std::ptrdiff_t ld = Jt_.rows();
+    const std::ptrdiff_t ldh = H_.rows();
+    const double* const Jt = Jt_.data();
+    double* const H = H_.data();
+    auto extent = [&](int row) { return uColumn(row / MaxRows); };  // nonzero columns of a row
+    const int first_column = fixed_initial_state ? NZ : 0;
+    for (int b = 0; b < first_column; ++b) H_.col(b).setZero();
+    for (int b = first_column; b < nw_; ++b) {
+      double* __restrict h = H + b * ldh;
+      for (int a = b; a < nw_; ++a) h[a] = 0.0;
+      // First node whose rows reach column b.
+      const int first = b < NZ ? 0 : (b - NZ) / NU + 1;
+      int r = MaxRows * first;
+      for (; r + 4 <= rows; r += 4) {
+        const double* __restrict c0 = Jt + r * ld;
+        const double* __restrict c1 = c0 + ld;
+        const double* __restrict c2 = c1 + ld;
+        const double* __restrict c3 = c2 + ld;
+        const double v0 = c0[b], v1 = c1[b], v2 = c2[b], v3 = c3[b];
+        kernels::addCombination4(h, c0, c1, c2, c3, v0, v1, v2, v3, b, extent(r + 3));
+      }
+      for (; r < rows; ++r) {
+        const double* c = Jt + r * ld;
+        kernels::addScaled(h, c, c[b], b, extent(r));
+      }
+    }
+    {
+      double* g = g_.data();
+      for (int a = 0; a < nw_; ++a) g[a] = 0.0;
+      for (int r = 0; r < rows; ++r) kernels::addScaled(g, Jt + r * ld, r_(r), 0, extent(r));
+    }
     for (int i = 0; i < N_; ++i) {
       const int k = uColumn(i);
       H_.template block<NU, NU>(k, k).noalias() += Ru_[i].transpose() * Ru_[i];
       g_.template segment<NU>(k).noalias() += Ru_[i].transpose() * q0_[i];
     }
     for (int j = 1; j < nw_; ++j)
-      for (int i = 0; i < j; ++i) H_(i, j) = H_(j, i);
+      for (int i = 0; i < j; ++i) H[i + j * ldh] = H[j + i * ldh];
+  }
+
+  /// g_u += (d g_u / d dz_0) dz_0 = J_u' (J_z dz_0) over the input entries g_u of g (size
+  /// NU N): the dz_0 coupling of the gradient, what H's dz_0 columns would give (to rounding).
+  /// Allocation-free.
+  template <class Out>
+  void addInitialStateGradient(const Vz& dz0, Out&& g_u) const {
+    const int rows = MaxRows * (N_ + 1);
+    const std::ptrdiff_t ld = Jt_.rows();
+    const double* const Jt = Jt_.data();
+    for (int r = 0; r < rows; ++r) {
+      const double* c = Jt + r * ld;
+      const double s = Eigen::Map<const Vz>(c).dot(dz0);  // row r of J times dz_0
+      const int end = uColumn(r / MaxRows);
+      for (int a = NZ; a < end; ++a) g_u(a - NZ) += s * c[a];
+    }
   }
 
   const Eigen::MatrixXd& H() const { return H_; }
@@ -118,7 +219,7 @@ class Condensing {
   /// Free response of node i to the gaps.
   const Vz& e(int i) const { return e_[i]; }
   /// State-row Jacobian of node i in w (MaxRows rows).
-  auto J(int i) const { return J_.template middleRows<MaxRows>(MaxRows * i); }
+  auto J(int i) const { return Jt_.template middleCols<MaxRows>(MaxRows * i).transpose(); }
 
  private:
   int N_;
@@ -132,8 +233,8 @@ class Condensing {
   std::vector<Vu> q0_;
   std::vector<MatZW> G_;
   std::vector<Vz> e_;
-  Eigen::MatrixXd J_;  // stacked state-row Jacobians
-  Eigen::VectorXd r_;  // stacked state-row residuals at dz = G w + e with w = 0
+  Eigen::MatrixXd Jt_;  // stacked state-row Jacobians, transposed (a column per row)
+  Eigen::VectorXd r_;   // stacked state-row residuals at dz = G w + e with w = 0
   Eigen::MatrixXd H_;
   Eigen::VectorXd g_;
 };

@@ -1,5 +1,7 @@
 #include "engine/ocp/qp_solver.h"
 
+#include "engine/ocp/dense_kernels.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -60,6 +62,22 @@ Givens makeGivens(double a, double b) {
   const double bs = b / scale;
   const double h = scale * std::sqrt(as * as + bs * bs);
   return {a / h, b / h, h};
+}
+
+/// Whether every entry of M is finite: a NaN or an Inf turns x * 0 into a NaN. Two lanes at a
+/// time and no early exit, a fraction of the cost of a scalar test per entry.
+bool allFinite(const Eigen::Ref<const Eigen::MatrixXd>& M) {
+  using Lane = Eigen::Array2d;
+  Lane acc = Lane::Zero();
+  double tail = 0.0;
+  const int rows = static_cast<int>(M.rows());
+  for (int j = 0; j < M.cols(); ++j) {
+    const double* c = M.data() + j * M.outerStride();
+    int i = 0;
+    for (; i + 2 <= rows; i += 2) acc += Eigen::Map<const Lane>(c + i) * 0.0;
+    for (; i < rows; ++i) tail += c[i] * 0.0;
+  }
+  return acc(0) == 0.0 && acc(1) == 0.0 && tail == 0.0;
 }
 
 }  // namespace
@@ -125,36 +143,71 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   x_.head(n_).setZero();
   y_bounds_.head(n_).setZero();
   if (n_ != n) return stats_.status = QpStatus::kInvalidDimensions;
-  if (!H.allFinite()) return stats_.status = QpStatus::kNonFinite;
+  if (!allFinite(H)) return stats_.status = QpStatus::kNonFinite;
 
-  // Right-looking Cholesky on the lower triangle, column operations only (contiguous, vectorized).
-  auto L = L_.topLeftCorner(n, n);
-  for (int j = 0; j < n; ++j) L.col(j).tail(n - j) = H.col(j).tail(n - j);
-  for (int j = 0; j < n; ++j) {
-    const double pivot = L(j, j);
-    const double hjj = H(j, j);
-    if (!(hjj > 0.0) || !(pivot > opts_.positive_definite_tolerance * hjj)) {
+  // Left-looking Cholesky, H = L L': column k of L is column k of H less the combination of the
+  // previous columns with the weights L(k, 0..k-1), taken four columns at a time as elementwise
+  // updates over contiguous columns (vectorized without reassociating any sum), then scaled.
+  const std::ptrdiff_t ld = L_.rows();
+  double* const L = L_.data();
+  auto col = [ld](double* M, int j) { return M + j * ld; };
+  for (int k = 0; k < n; ++k) {
+    double* __restrict y = col(L, k);
+    const double* h = H.data() + k * H.outerStride();
+    for (int i = k; i < n; ++i) y[i] = h[i];
+    int j = 0;
+    for (; j + 4 <= k; j += 4) {
+      const double* __restrict c0 = col(L, j);
+      const double* __restrict c1 = c0 + ld;
+      const double* __restrict c2 = c1 + ld;
+      const double* __restrict c3 = c2 + ld;
+      kernels::subCombination4(y, c0, c1, c2, c3, c0[k], c1[k], c2[k], c3[k], k, n);
+    }
+    for (; j < k; ++j) {
+      const double* c = col(L, j);
+      kernels::subScaled(y, c, c[k], k, n);
+    }
+    const double pivot = y[k];
+    const double hkk = h[k];
+    if (!(hkk > 0.0) || !(pivot > opts_.positive_definite_tolerance * hkk)) {
       return stats_.status = QpStatus::kNotConvex;
     }
-    const double ljj = std::sqrt(pivot);
-    L(j, j) = ljj;
-    L.col(j).tail(n - j - 1) /= ljj;
-    for (int k = j + 1; k < n; ++k) L.col(k).tail(n - k) -= L(k, j) * L.col(j).tail(n - k);
+    const double lkk = std::sqrt(pivot);
+    const double inv = 1.0 / lkk;
+    y[k] = lkk;
+    for (int i = k + 1; i < n; ++i) y[i] *= inv;
   }
 
-  // J0' = L^{-1}, column c by forward substitution on e_c (zero above the diagonal).
-  auto J0t = J0t_.topLeftCorner(n, n);
-  J0t.setZero();
-  for (int c = 0; c < n; ++c) {
-    auto w = J0t.col(c);
-    w(c) = 1.0;
-    for (int k = c; k < n; ++k) {
-      w(k) /= L(k, k);
-      w.tail(n - k - 1) -= w(k) * L.col(k).tail(n - k - 1);
+  // J0 = L^{-T}, upper triangular, column by column: row k of L^{-1} is
+  // (e_k' - sum_{j<k} L(k, j) row j of L^{-1}) / L(k, k), so column k of J0 is the same
+  // combination of the previous (contiguous) columns of J0, again four at a time. Row k of J0'
+  // is written as column k of J0 is finished.
+  double* const J0 = J0_.data();
+  double* const J0t = J0t_.data();
+  const std::ptrdiff_t ldj = J0_.rows();
+  const std::ptrdiff_t ldt = J0t_.rows();
+  // Below the diagonal J0 and above it J0' hold zeros from construction: nothing ever writes
+  // there (any n), so only the triangles are written.
+  for (int k = 0; k < n; ++k) {
+    double* __restrict y = J0 + k * ldj;
+    for (int i = 0; i < k; ++i) y[i] = 0.0;
+    int j = 0;
+    for (; j + 4 <= k; j += 4) {
+      const double* __restrict c0 = J0 + j * ldj;
+      const double* __restrict c1 = c0 + ldj;
+      const double* __restrict c2 = c1 + ldj;
+      const double* __restrict c3 = c2 + ldj;
+      kernels::subCombination4(y, c0, c1, c2, c3, L[k + j * ld], L[k + (j + 1) * ld],
+                               L[k + (j + 2) * ld], L[k + (j + 3) * ld], 0, j + 4);
     }
+    for (; j < k; ++j) kernels::subScaled(y, J0 + j * ldj, L[k + j * ld], 0, j + 1);
+    const double inv = 1.0 / L[k + k * ld];
+    for (int i = 0; i < k; ++i) y[i] *= inv;
+    y[k] = inv;
+    double* t = J0t + k;
+    for (int i = 0; i <= k; ++i) t[i * ldt] = y[i];
   }
-  j0_frobenius_ = J0t.norm();
-  J0_.topLeftCorner(n, n) = J0t.transpose();
+  j0_frobenius_ = J0_.topLeftCorner(n, n).norm();
   factorized_ = true;
   return stats_.status = QpStatus::kOptimal;
 }

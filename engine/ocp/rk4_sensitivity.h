@@ -6,11 +6,25 @@
 // Model concept: static constexpr int kStates, kControls; and
 //   Vz f(const Vz& z, const Vu& u) const;
 //   void fWithSensitivity(const Vz& z, const Vu& u, const Ms& S, Vz& zdot, Ms& K) const;
-// where K = J_f_z S + [0 J_f_u], so a model can exploit the sparsity of its Jacobians.
+// where K = J_f_z S + [0 J_f_u], so a model can exploit the sparsity of its Jacobians; Ms is
+// row-major (rows of S are what such a product combines).
 
 #include <Eigen/Core>
 
+#include <type_traits>
+
 namespace ft::ocp {
+
+/// Number of trailing states with zero derivative (constant parameters), from the model's
+/// optional `static constexpr int kConstantStates`; 0 when the model does not say.
+template <class Model, class = void>
+struct ConstantStates {
+  static constexpr int value = 0;
+};
+template <class Model>
+struct ConstantStates<Model, std::void_t<decltype(Model::kConstantStates)>> {
+  static constexpr int value = Model::kConstantStates;
+};
 
 /// One interval of `steps` RK4 steps of length dt_s / steps, with controls held constant.
 template <class Model>
@@ -22,7 +36,8 @@ class Rk4Sensitivity {
   using Vu = Eigen::Matrix<double, NU, 1>;
   using Mzz = Eigen::Matrix<double, NZ, NZ>;
   using Mzu = Eigen::Matrix<double, NZ, NU>;
-  using Ms = Eigen::Matrix<double, NZ, NZ + NU>;  ///< sensitivities [dz/dz0, dz/du]
+  /// Sensitivities [dz/dz0, dz/du], row-major: a model's structured product combines rows.
+  using Ms = Eigen::Matrix<double, NZ, NZ + NU, Eigen::RowMajor>;
 
   Rk4Sensitivity(const Model& model, double dt_s, int steps)
       : model_(model), h_(dt_s / steps), steps_(steps) {}
@@ -41,8 +56,11 @@ class Rk4Sensitivity {
   }
 
   /// z_next = F(z, u), A = dF/dz, B = dF/du. The sensitivities S = [A B] are propagated through
-  /// the stages with the model's structured product K = J_f_z S + [0 J_f_u].
+  /// the stages with the model's structured product K = J_f_z S + [0 J_f_u]. The rows of the
+  /// model's constant states have K = 0, so their rows of S stay unit rows and are not updated
+  /// (the arithmetic would leave them exactly as they are).
   void integrate(const Vz& z0, const Vu& u, Vz& z_next, Mzz& A, Mzu& B) const {
+    constexpr int ND = NZ - ConstantStates<Model>::value;  // rows of S that change
     Vz z = z0;
     Ms S;
     S.template leftCols<NZ>().setIdentity();
@@ -50,19 +68,21 @@ class Rk4Sensitivity {
     Vz k[4];
     Ms K[4];
     Vz zs;
-    Ms Ss;
+    Ms Ss = S;
     static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};
     for (int s = 0; s < steps_; ++s) {
       model_.fWithSensitivity(z, u, S, k[0], K[0]);
       for (int j = 1; j < 4; ++j) {
         const double a = kStage[j] * h_;
         zs = z + a * k[j - 1];
-        Ss = S + a * K[j - 1];
+        Ss.template topRows<ND>() = S.template topRows<ND>() + a * K[j - 1].template topRows<ND>();
         model_.fWithSensitivity(zs, u, Ss, k[j], K[j]);
       }
       const double c = h_ / 6.0;
       z += c * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
-      S += c * (K[0] + 2.0 * K[1] + 2.0 * K[2] + K[3]);
+      S.template topRows<ND>() +=
+          c * (K[0].template topRows<ND>() + 2.0 * K[1].template topRows<ND>() +
+               2.0 * K[2].template topRows<ND>() + K[3].template topRows<ND>());
     }
     z_next = z;
     A = S.template leftCols<NZ>();

@@ -81,6 +81,33 @@ void BM_Rk4WithSensitivities15Intervals(benchmark::State& st) {
 }
 BENCHMARK(BM_Rk4WithSensitivities15Intervals);
 
+// The condensing alone (N = 15, the NMPC's two position rows per node), on RK4 linearizations
+// along a turn; with the fixed initial state (H for the inputs only) as the NMPC condenses.
+template <bool kFixedInitialState>
+void BM_Condense15(benchmark::State& st) {
+  const KinematicModel model;
+  const Nmpc::Integrator F(model, 0.2, 1);
+  ocp::Condensing<kNz, kNu, 2> cond(15);
+  AugVec z = augment(StateVec(0, 0.1, 0.05, 10 * kDeg), ParamVec(0.9, 0.8)), zn;
+  for (int i = 0; i <= 15; ++i) {
+    cond.Rz(i).setZero();
+    cond.Rz(i)(0, Ix::x) = cond.Rz(i)(1, Ix::y) = i == 15 ? std::sqrt(10.0) : 1.0;
+    cond.r0(i).setConstant(0.1 * i);
+    if (i == 15) break;
+    F.integrate(z, ControlVec(1.5, 0.1), zn, cond.A(i), cond.B(i));
+    cond.c(i).setConstant(1e-3);
+    cond.Ru(i) = Eigen::Vector2d(std::sqrt(5.0), std::sqrt(5.0)).asDiagonal();
+    cond.q0(i).setConstant(0.01);
+    z = zn;
+  }
+  for (auto _ : st) {
+    cond.condense(kFixedInitialState);
+    benchmark::DoNotOptimize(cond.H().data());
+  }
+}
+BENCHMARK_TEMPLATE(BM_Condense15, false)->Name("BM_Condense15");
+BENCHMARK_TEMPLATE(BM_Condense15, true)->Name("BM_Condense15FixedInitialState");
+
 void BM_QpFactorize31(benchmark::State& st) {
   Loop l;
   ocp::DenseQpSolver qp(31, 30);

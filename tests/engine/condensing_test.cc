@@ -68,5 +68,65 @@ TEST(Condensing, HessianAndGradientEqualThoseOfTheUncondensedLeastSquares) {
   }
 }
 
+// The structured paths: unit rows of A (integrators, constant parameters) carried over, state
+// rows that read a single state or none, and the fixed initial state, whose dz_0 coupling of the
+// gradient comes from addInitialStateGradient() instead of H's dz_0 columns.
+TEST(Condensing, StructuredRowsAndTheFixedInitialStateGiveTheSameQp) {
+  RandomStream rng(32, "cond-structured");
+  auto fill = [&](auto& m) {
+    for (int i = 0; i < m.rows(); ++i)
+      for (int j = 0; j < m.cols(); ++j) m(i, j) = rng.uniform(-1, 1);
+  };
+  const int N = 9;
+  Cond c(N), full(N);
+  for (int i = 0; i < N; ++i) {
+    fill(c.A(i));
+    if (i % 3 != 0) c.A(i).row(NZ - 1) = Eigen::Matrix<double, 1, NZ>::Unit(NZ - 1);
+    if (i % 2 == 0) c.A(i).row(1) = Eigen::Matrix<double, 1, NZ>::Unit(1);
+    fill(c.B(i));
+    fill(c.c(i));
+    fill(c.Ru(i));
+    fill(c.q0(i));
+  }
+  for (int i = 0; i <= N; ++i) {
+    fill(c.Rz(i));
+    c.Rz(i).row(0) = rng.uniform(0.5, 2) * Eigen::Matrix<double, 1, NZ>::Unit(i % NZ);
+    if (i % 2 == 1) c.Rz(i).row(R - 1).setZero();
+    fill(c.r0(i));
+  }
+  for (int i = 0; i < N; ++i) {
+    full.A(i) = c.A(i);
+    full.B(i) = c.B(i);
+    full.c(i) = c.c(i);
+    full.Ru(i) = c.Ru(i);
+    full.q0(i) = c.q0(i);
+  }
+  for (int i = 0; i <= N; ++i) {
+    full.Rz(i) = c.Rz(i);
+    full.r0(i) = c.r0(i);
+  }
+  full.condense();
+  const int nw = full.nw(), nu = nw - NZ;
+  const Eigen::VectorXd r0 = residuals(full, Eigen::VectorXd::Zero(nw));
+  Eigen::MatrixXd J(r0.size(), nw);
+  for (int j = 0; j < nw; ++j) J.col(j) = residuals(full, Eigen::VectorXd::Unit(nw, j)) - r0;
+  const Eigen::MatrixXd H = J.transpose() * J;
+  const double scale = 1 + H.cwiseAbs().maxCoeff();
+  EXPECT_LT((H - full.H()).cwiseAbs().maxCoeff(), kTol * scale);
+
+  c.condense(true);
+  EXPECT_EQ(c.H().leftCols<NZ>().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(c.H().topRows<NZ>().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((H.bottomRightCorner(nu, nu) - c.H().bottomRightCorner(nu, nu)).cwiseAbs().maxCoeff(),
+            kTol * scale);
+  EXPECT_LT((full.g() - c.g()).cwiseAbs().maxCoeff(), kTol * (1 + full.g().cwiseAbs().maxCoeff()));
+  Eigen::Matrix<double, NZ, 1> dz0;
+  fill(dz0);
+  Eigen::VectorXd gu = Eigen::VectorXd::Zero(nu);
+  c.addInitialStateGradient(dz0, gu);
+  const Eigen::VectorXd expected = H.bottomLeftCorner(nu, NZ) * dz0;
+  EXPECT_LT((gu - expected).cwiseAbs().maxCoeff(), kTol * scale);
+}
+
 }  // namespace
 }  // namespace ft
