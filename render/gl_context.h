@@ -8,11 +8,11 @@
 //
 // Why libEGL is loaded with dlopen rather than linked: libEGL is glvnd's, and a binary that links
 // glvnd and OSMesa side by side is one link-line slip away from libGL or libOpenGL, which shadow
-// OSMesa's gl* symbols with dispatch stubs that draw nothing (every frame silently black, and
-// glGetString returns NULL — measured on this machine). With dlopen the renderer links neither,
-// the OSMesa path never loads glvnd's EGL at all, and a test checks the loaded libraries. Every GL
-// call goes through entry points loaded from the context itself (render/gl_api.h), so the two
-// backends never share a dispatch table.
+// OSMesa's gl* symbols with glvnd's dispatch entry points, which draw nothing here (every frame
+// black, and glGetString returns NULL — measured on this machine). With dlopen the renderer links
+// neither, the OSMesa path never loads glvnd's EGL at all, and a test checks the loaded libraries.
+// Every GL call goes through entry points loaded from the context itself (render/gl_api.h), so the
+// two backends never share a dispatch table.
 //
 // Pixels: readPixels() returns the frame bottom-up (OpenGL's first row is the bottom one), RGBA
 // 8 bits a channel; the caller flips and converts once (render/video.h).

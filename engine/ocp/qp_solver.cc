@@ -243,10 +243,14 @@ QpStatus DenseQpSolver::finish(QpStatus status) {
 
 // Both products run over columns, four at a time, as elementwise updates (vectorized without
 // reassociating any sum); the zeros of the other triangle are stored, so a group of four columns
-// simply covers the rows where any of them is nonzero.
-void DenseQpSolver::lowerTimes(int n, const double* v, double* out) const {
-  const std::ptrdiff_t ld = J0t_.rows();
-  const double* J = J0t_.data();
+// simply covers the rows where any of them is nonzero: rows j.. n-1 of a lower-triangular factor,
+// rows 0 .. j+3 of an upper-triangular one.
+namespace {
+
+template <bool kLower>
+void triangularTimes(const Eigen::MatrixXd& M, int n, const double* v, double* out) {
+  const std::ptrdiff_t ld = M.rows();
+  const double* J = M.data();
   double* __restrict y = out;
   for (int i = 0; i < n; ++i) y[i] = 0.0;
   int j = 0;
@@ -256,34 +260,25 @@ void DenseQpSolver::lowerTimes(int n, const double* v, double* out) const {
     const double* __restrict c2 = c1 + ld;
     const double* __restrict c3 = c2 + ld;
     const double v0 = v[j], v1 = v[j + 1], v2 = v[j + 2], v3 = v[j + 3];
-    for (int i = j; i < n; ++i) y[i] += v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
+    const int first = kLower ? j : 0, end = kLower ? n : j + 4;
+    for (int i = first; i < end; ++i) y[i] += v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
   }
   for (; j < n; ++j) {
     const double* __restrict c = J + j * ld;
     const double vj = v[j];
-    for (int i = j; i < n; ++i) y[i] += vj * c[i];
+    const int first = kLower ? j : 0, end = kLower ? n : j + 1;
+    for (int i = first; i < end; ++i) y[i] += vj * c[i];
   }
 }
 
+}  // namespace
+
+void DenseQpSolver::lowerTimes(int n, const double* v, double* out) const {
+  triangularTimes<true>(J0t_, n, v, out);
+}
+
 void DenseQpSolver::upperTimes(int n, const double* v, double* out) const {
-  const std::ptrdiff_t ld = J0_.rows();
-  const double* J = J0_.data();
-  double* __restrict y = out;
-  for (int i = 0; i < n; ++i) y[i] = 0.0;
-  int j = 0;
-  for (; j + 4 <= n; j += 4) {
-    const double* __restrict c0 = J + j * ld;
-    const double* __restrict c1 = c0 + ld;
-    const double* __restrict c2 = c1 + ld;
-    const double* __restrict c3 = c2 + ld;
-    const double v0 = v[j], v1 = v[j + 1], v2 = v[j + 2], v3 = v[j + 3];
-    for (int i = 0; i < j + 4; ++i) y[i] += v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
-  }
-  for (; j < n; ++j) {
-    const double* __restrict c = J + j * ld;
-    const double vj = v[j];
-    for (int i = 0; i <= j; ++i) y[i] += vj * c[i];
-  }
+  triangularTimes<false>(J0_, n, v, out);
 }
 
 double DenseQpSolver::constraintValue(int c, const Eigen::Ref<const Eigen::MatrixXd>& A) const {
