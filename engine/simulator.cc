@@ -1,5 +1,7 @@
 #include "engine/simulator.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -17,6 +19,38 @@ long wholeTicks(double period_s, double rate_hz, const char* what) {
   }
   return n;
 }
+
+/// Fixed-capacity FIFO of the commands in flight (no allocation in the loop). Due ticks are kept
+/// non-decreasing, so commands take effect in the order they were issued.
+class CommandQueue {
+ public:
+  struct Entry {
+    Command command;
+    long due_tick = 0;
+  };
+  bool full() const { return count_ == kCapacity; }
+  bool due(long tick) const { return count_ > 0 && entries_[head_].due_tick <= tick; }
+  void push(const Command& command, long due_tick) {
+    if (count_ > 0) {
+      const Entry& newest = entries_[(head_ + count_ - 1) % kCapacity];
+      due_tick = std::max(due_tick, newest.due_tick);
+    }
+    entries_[(head_ + count_) % kCapacity] = Entry{command, due_tick};
+    ++count_;
+  }
+  Entry pop() {
+    const Entry e = entries_[head_];
+    head_ = (head_ + 1) % kCapacity;
+    --count_;
+    return e;
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = 16;
+  std::array<Entry, kCapacity> entries_{};
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+};
 
 double microseconds(std::chrono::steady_clock::time_point a,
                     std::chrono::steady_clock::time_point b) {
@@ -46,9 +80,10 @@ double Simulator::run() {
   using Clock = std::chrono::steady_clock;
   const double dt = 1.0 / options_.physics_rate_hz;
   recorder_.reserve(static_cast<std::size_t>(total_ticks_ / ticks_per_sample_ + 2));
-  Command pending;
-  long pending_from_tick = 0;
-  bool have_pending = false;
+  // Commands in flight, oldest first. A command issued at a sample may still be in flight at the
+  // next one (when the latency reaches a whole sample period, e.g. an actuation period equal to
+  // the sample period): it is queued, never overwritten, so every command takes effect in order.
+  CommandQueue in_flight;
 
   const auto start = Clock::now();
   for (long tick = 0; tick <= total_ticks_; ++tick) {
@@ -73,8 +108,6 @@ double Simulator::run() {
       rec.estimator = estimator_.health();
       recorder_.add(rec);
 
-      pending = rec.command;
-      have_pending = true;
       long latency_ticks = ticks_per_actuation_;
       if (options_.latency == LatencyMode::kMeasured) {
         const double feedback_s =
@@ -83,12 +116,17 @@ double Simulator::run() {
                                                    static_cast<double>(ticks_per_actuation_)));
         latency_ticks = std::max(1L, n) * ticks_per_actuation_;
       }
-      pending_from_tick = tick + latency_ticks;
+      // A full queue (latencies of many sample periods) hands its oldest command over now rather
+      // than lose one.
+      if (in_flight.full()) plant_.actuate(in_flight.pop().command);
+      in_flight.push(rec.command, tick + latency_ticks);
     }
     if (tick == total_ticks_) break;
-    if (have_pending && tick % ticks_per_actuation_ == 0 && tick >= pending_from_tick) {
-      plant_.actuate(pending);
-      have_pending = false;
+    if (tick % ticks_per_actuation_ == 0 && in_flight.due(tick)) {
+      // Of the commands due by now, the newest is the one in force.
+      Command latest = in_flight.pop().command;
+      while (in_flight.due(tick)) latest = in_flight.pop().command;
+      plant_.actuate(latest);
     }
     plant_.step(dt);
   }

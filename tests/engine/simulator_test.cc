@@ -1,0 +1,98 @@
+// The lockstep loop's timing (DESIGN.md section 1): when each command reaches the actuators.
+
+#include "engine/simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace ft {
+namespace {
+
+/// A plant that only keeps the tick count and logs each actuation with its tick.
+class LoggingPlant : public Plant {
+ public:
+  struct Actuation {
+    long tick;
+    double u1_mps;
+  };
+  void actuate(const Command& cmd) override { log.push_back({ticks_, cmd.u1_mps}); }
+  void step(double) override { ++ticks_; }
+  Measurement sample() override { return Measurement{}; }
+  Truth truth() const override { return Truth{}; }
+  double time_s() const override { return 1e-3 * static_cast<double>(ticks_); }
+  std::vector<Actuation> log;
+
+ private:
+  long ticks_ = 0;
+};
+
+class NullEstimator : public Estimator {
+ public:
+  std::string name() const override { return "null"; }
+  Estimate estimate(const Measurement&, const Truth&) override { return Estimate{}; }
+  void prepare(const Command&) override {}
+};
+
+/// Issues command k (u1 = k) at the k-th sample, so each actuation names its sample.
+class CountingController : public Controller {
+ public:
+  std::string name() const override { return "counting"; }
+  Command feedback(const Estimate&, double) override {
+    return Command{static_cast<double>(issued_++), 0.0, false};
+  }
+  void prepare(double) override {}
+
+ private:
+  int issued_ = 0;
+};
+
+struct Loop {
+  LoggingPlant plant;
+  NullEstimator estimator;
+  CountingController controller;
+  Recorder recorder;
+  std::vector<LoggingPlant::Actuation> run(double actuation_period_s, double duration_s) {
+    SimulatorOptions o;
+    o.actuation_period_s = actuation_period_s;
+    o.duration_s = duration_s;
+    Simulator sim(o, plant, estimator, controller, recorder);
+    sim.run();
+    return plant.log;
+  }
+};
+
+TEST(Simulator, EachCommandTakesEffectAtTheNextActuationTick) {
+  Loop loop;
+  const auto log = loop.run(0.005, 2.0);  // samples at 0, 0.2, ..., 2.0 s: 11 commands
+  ASSERT_EQ(loop.recorder.samples().size(), 11u);
+  // The last command is issued at the final tick, after which nothing is stepped.
+  ASSERT_EQ(log.size(), 10u);
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k)) << "command " << k;
+    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k) + 5) << "command " << k;
+  }
+}
+
+TEST(Simulator, ALatencyOfAWholeSamplePeriodDelaysEveryCommandWithoutLosingOne) {
+  // With the actuation period equal to the sample period, command k is due exactly when command
+  // k + 1 is issued: it must still take effect (it used to be overwritten, so the plant never
+  // received a command at all).
+  Loop loop;
+  const auto log = loop.run(0.2, 2.0);
+  // Commands 0 .. 8 take effect at 0.2 .. 1.8 s; command 9 would at 2.0 s, where the run ends.
+  ASSERT_EQ(log.size(), 9u);
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k)) << "command " << k;
+    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k + 1)) << "command " << k;
+  }
+}
+
+TEST(Simulator, RejectsASamplePeriodThatIsNotAWholeNumberOfActuationPeriods) {
+  Loop loop;
+  EXPECT_THROW(loop.run(0.003, 1.0), SimulatorError);
+}
+
+}  // namespace
+}  // namespace ft
