@@ -33,24 +33,28 @@ if(NOT CLI11_FOUND)
 endif()
 find_package(Threads REQUIRED)
 
-# Version and commit, baked into summary.json and bench output.
+# Version and commit, baked into summary.json and bench output. The header is written at configure
+# time and again at every build (target ft_version), so it follows new commits and edits.
 find_package(Git QUIET)
-set(FIELDTRACK_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  OUTPUT_VARIABLE _commit OUTPUT_STRIP_TRAILING_WHITESPACE
-                  RESULT_VARIABLE _rc ERROR_QUIET)
-  if(_rc EQUAL 0)
-    set(FIELDTRACK_GIT_COMMIT ${_commit})
-  endif()
-endif()
 if(FIELDTRACK_NATIVE)
   set(FIELDTRACK_BUILD_FLAVOUR "${CMAKE_BUILD_TYPE}, native")
 else()
   set(FIELDTRACK_BUILD_FLAVOUR "${CMAKE_BUILD_TYPE}, portable")
 endif()
-configure_file(engine/version.h.in ${CMAKE_BINARY_DIR}/generated/fieldtrack/version.h @ONLY)
+set(FIELDTRACK_VERSION_ARGS
+    -DTEMPLATE=${CMAKE_SOURCE_DIR}/engine/version.h.in
+    -DOUTPUT=${CMAKE_BINARY_DIR}/generated/fieldtrack/version.h
+    -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+    -DPROJECT_VERSION=${PROJECT_VERSION}
+    -DFIELDTRACK_BUILD_FLAVOUR=${FIELDTRACK_BUILD_FLAVOUR})
+execute_process(COMMAND ${CMAKE_COMMAND} ${FIELDTRACK_VERSION_ARGS}
+                -P ${CMAKE_SOURCE_DIR}/scripts/write_version.cmake)
+add_custom_target(ft_version
+                  COMMAND ${CMAKE_COMMAND} ${FIELDTRACK_VERSION_ARGS}
+                          -P ${CMAKE_SOURCE_DIR}/scripts/write_version.cmake
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/fieldtrack/version.h
+                  VERBATIM)
 
 add_subdirectory(engine)
 add_subdirectory(terrain)

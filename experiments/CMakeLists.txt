@@ -19,5 +19,7 @@ target_link_libraries(ft_experiments PUBLIC ft_estimator ft_controller ft_render
                       PkgConfig::YAMLCPP
                       nlohmann_json::nlohmann_json)
 
+add_dependencies(ft_experiments ft_version)
+
 add_executable(fieldtrack main.cc)
 target_link_libraries(fieldtrack PRIVATE ft_experiments CLI11::CLI11)
