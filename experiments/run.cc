@@ -241,7 +241,7 @@ Reference referenceFrom(const Scenario& sc) {
   }
 }
 
-RunResult runScenario(const Scenario& sc) {
+RunResult runScenario(const Scenario& sc, const LoopHooks& hooks) {
   const Reference reference = referenceFrom(sc);
   const std::uint64_t seed = static_cast<std::uint64_t>(sc.getInt("seed"));
   const NmpcOptions nmpc_options = nmpcOptionsFrom(sc);
@@ -305,7 +305,9 @@ RunResult runScenario(const Scenario& sc) {
       throw ScenarioError("scenario", "sample.period_s", e.what());
     }
   }();
+  if (hooks.before_loop) hooks.before_loop();
   r.wall_s = sim.run();
+  if (hooks.after_loop) hooks.after_loop();
   r.duration_s = so.duration_s;
   r.realtime_factor = r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0;
   r.metrics = computeMetrics(r.recorder.samples(), reference, metricsOptionsFrom(sc));

@@ -3,6 +3,7 @@
 // summary.json, samples.csv (deterministic), timing.csv (wall-clock, never deterministic), and the
 // resolved scenario.yaml that replays the run.
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -42,8 +43,15 @@ struct RunResult {
   bool estimator_has_phases = false, controller_has_phases = false;
 };
 
+/// Called just before and just after the closed loop itself (set-up and metrics excluded), e.g.
+/// by the test that counts the loop's heap allocations. Either may be empty.
+struct LoopHooks {
+  std::function<void()> before_loop;
+  std::function<void()> after_loop;
+};
+
 /// Builds plant, estimator and controller from the scenario and runs the closed loop.
-RunResult runScenario(const Scenario& sc);
+RunResult runScenario(const Scenario& sc, const LoopHooks& hooks = LoopHooks{});
 
 /// summary.json of a run, as the contract of DESIGN.md section 8 lays it out.
 nlohmann::ordered_json summaryJson(const Scenario& sc, const RunResult& r);

@@ -1,5 +1,8 @@
 #include "terrain/terrain_collision.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -63,6 +66,24 @@ TerrainCollision::TerrainCollision(const Terrain& terrain, const TerrainCollisio
       hi = std::max(hi, h);
     }
   }
+  block_cols_ = std::max(1, (cols_ - 1 + kBlock - 1) / kBlock);
+  block_rows_ = std::max(1, (rows_ - 1 + kBlock - 1) / kBlock);
+  block_max_.assign(static_cast<std::size_t>(block_cols_) * block_rows_,
+                    -std::numeric_limits<float>::infinity());
+  for (int j = 0; j < rows_; ++j) {
+    for (int i = 0; i < cols_; ++i) {
+      const float h = heights_[static_cast<std::size_t>(j) * cols_ + i];
+      // A vertex on a block edge belongs to the blocks on both sides of it.
+      for (int bj = std::max(0, (j - 1) / kBlock); bj <= std::min(block_rows_ - 1, j / kBlock);
+           ++bj) {
+        for (int bi = std::max(0, (i - 1) / kBlock); bi <= std::min(block_cols_ - 1, i / kBlock);
+             ++bi) {
+          float& m = block_max_[static_cast<std::size_t>(bj) * block_cols_ + bi];
+          m = std::max(m, h);
+        }
+      }
+    }
+  }
   if (hi - lo < 1e-3f) {  // a flat field: give the AABB some height
     lo -= 0.5e-3f;
     hi += 0.5e-3f;
@@ -100,5 +121,32 @@ TerrainCollision::TerrainCollision(const Terrain& terrain, const TerrainCollisio
 }
 
 TerrainCollision::~TerrainCollision() = default;
+
+double TerrainCollision::maxHeightOver(double x_lo, double y_lo, double x_hi, double y_hi) const {
+  const double inv = 1.0 / spacing_m_;
+  // The vertices of the grid cells the rectangle touches: the shape over the rectangle is made of
+  // these cells' triangles, so it lies below their highest vertex.
+  const double fi0 = std::floor((x_lo - terrain_.x0_m()) * inv);
+  const double fi1 = std::ceil((x_hi - terrain_.x0_m()) * inv);
+  const double fj0 = std::floor((y_lo - terrain_.y0_m()) * inv);
+  const double fj1 = std::ceil((y_hi - terrain_.y0_m()) * inv);
+  const double last_i = cols_ - 1, last_j = rows_ - 1;
+  if (!(fi1 >= 0.0 && fj1 >= 0.0 && fi0 <= last_i && fj0 <= last_j)) {
+    return -std::numeric_limits<double>::infinity();  // off the grid, or a NaN position
+  }
+  const int i0 = static_cast<int>(std::max(fi0, 0.0)), i1 = static_cast<int>(std::min(fi1, last_i));
+  const int j0 = static_cast<int>(std::max(fj0, 0.0)), j1 = static_cast<int>(std::min(fj1, last_j));
+  const int bi0 = std::min(i0 / kBlock, block_cols_ - 1),
+            bi1 = std::min(i1 / kBlock, block_cols_ - 1);
+  const int bj0 = std::min(j0 / kBlock, block_rows_ - 1),
+            bj1 = std::min(j1 / kBlock, block_rows_ - 1);
+  float m = -std::numeric_limits<float>::infinity();
+  for (int bj = bj0; bj <= bj1; ++bj) {
+    for (int bi = bi0; bi <= bi1; ++bi) {
+      m = std::max(m, block_max_[static_cast<std::size_t>(bj) * block_cols_ + bi]);
+    }
+  }
+  return static_cast<double>(m);
+}
 
 }  // namespace ft

@@ -44,12 +44,23 @@ class TerrainCollision {
   double spacing_m() const { return spacing_m_; }
   EdgeHandling edges() const { return edges_; }
 
+  /// Highest point of the collision shape over the W rectangle [x_lo, x_hi] x [y_lo, y_hi] [m],
+  /// conservative: the maximum over whole blocks of the grid that hold the vertices of every cell
+  /// the rectangle touches; -infinity where the rectangle misses the grid. A body whose lowest
+  /// point is above it cannot touch the ground. A few dozen lookups, no allocation.
+  double maxHeightOver(double x_lo, double y_lo, double x_hi, double y_hi) const;
+
  private:
   const Terrain& terrain_;
   EdgeHandling edges_;
   std::vector<float> heights_;
   int cols_ = 0, rows_ = 0;
   double spacing_m_ = 0.0;
+  // Maximum height of each block of kBlock x kBlock grid cells (vertices on block edges count in
+  // both blocks), for maxHeightOver().
+  static constexpr int kBlock = 2;
+  std::vector<float> block_max_;
+  int block_cols_ = 0, block_rows_ = 0;
   std::unique_ptr<btHeightfieldTerrainShape> shape_;
   std::unique_ptr<btTriangleInfoMap> info_map_;
   std::unique_ptr<btCollisionObject> object_;

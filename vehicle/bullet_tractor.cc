@@ -119,10 +119,12 @@ BulletTractor::BulletTractor(const TractorOptions& options, const Terrain& terra
   const double z_lo = o.chassis_clearance_m - h, z_hi = 1.3 - h;
   for (int k = 0; k < 4; ++k) {
     p_B_box_corner_[k] = Eigen::Vector3d(k < 2 ? x_hi : x_lo, (k % 2) ? -y_half : y_half, z_lo);
+    p_B_box_all_[k] = p_B_box_corner_[k];
+    p_B_box_all_[k + 4] = Eigen::Vector3d(p_B_box_corner_[k].x(), p_B_box_corner_[k].y(), z_hi);
   }
 
   bt_config_ = std::make_unique<btDefaultCollisionConfiguration>();
-  bt_dispatcher_ = std::make_unique<btCollisionDispatcher>(bt_config_.get());
+  bt_dispatcher_ = std::make_unique<ChassisGroundDispatcher>(bt_config_.get());
   bt_broadphase_ = std::make_unique<btDbvtBroadphase>();
   bt_solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
   bt_world_ = std::make_unique<btDiscreteDynamicsWorld>(bt_dispatcher_.get(), bt_broadphase_.get(),
@@ -132,13 +134,21 @@ BulletTractor::BulletTractor(const TractorOptions& options, const Terrain& terra
   ground_ = std::make_unique<TerrainCollision>(terrain, o.collision);
   bt_world_->addCollisionObject(ground_->object());
 
-  box_shape_ = std::make_unique<btBoxShape>(
-      toBt(Eigen::Vector3d(0.5 * (x_hi - x_lo), y_half, 0.5 * (z_hi - z_lo))));
-  chassis_shape_ = std::make_unique<btCompoundShape>();
-  btTransform child;
-  child.setIdentity();
-  child.setOrigin(toBt(Eigen::Vector3d(0.5 * (x_hi + x_lo), 0.0, 0.5 * (z_hi + z_lo))));
-  chassis_shape_->addChildShape(child, box_shape_.get());
+  // The chassis box, off the centre of mass, as a convex hull of its corners rather than a box
+  // inside a compound shape: Bullet builds a compound's collision algorithm on the heap each time
+  // the chassis' bounding box starts to overlap the terrain's (on every high bump), while a convex
+  // shape's algorithms come from the dispatcher's pools, so the physics loop never allocates. The
+  // corners sit one collision margin inside the box, which the margin puts back: the same rounded
+  // box a btBoxShape of these extents is.
+  chassis_shape_ = std::make_unique<btConvexHullShape>();
+  const double margin = static_cast<double>(chassis_shape_->getMargin());
+  const Eigen::Vector3d box_centre(0.5 * (x_hi + x_lo), 0.0, 0.5 * (z_hi + z_lo));
+  const Eigen::Vector3d core_half(0.5 * (x_hi - x_lo) - margin, y_half - margin,
+                                  0.5 * (z_hi - z_lo) - margin);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d sign((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
+    chassis_shape_->addPoint(toBt(box_centre + sign.cwiseProduct(core_half)), k == 7);
+  }
 
   // Initial pose: the tires at their static deflections on the contact envelopes under the four
   // hubs — the rear axle's heights set the chassis roll, the axles' mean heights its pitch — so
@@ -186,6 +196,7 @@ BulletTractor::BulletTractor(const TractorOptions& options, const Terrain& terra
   body_->setActivationState(DISABLE_DEACTIVATION);  // a sleeping body ignores applied forces
   body_->setSleepingThresholds(0.0f, 0.0f);
   bt_world_->addRigidBody(body_.get());
+  warmUpBullet();
   readChassis();
 
   for (int i = 0; i < 4; ++i) load_n_[i] = nominal_load_n_[i];
@@ -202,6 +213,34 @@ BulletTractor::BulletTractor(const TractorOptions& options, const Terrain& terra
 BulletTractor::~BulletTractor() {
   bt_world_->removeRigidBody(body_.get());
   bt_world_->removeCollisionObject(ground_->object());
+}
+
+void BulletTractor::warmUpBullet() {
+  // Bullet grows its internal arrays on first use: the island manager's and the solver's, the
+  // dispatcher's list of manifolds, the broadphase trees' traversal stacks. Grow them here, with
+  // one tiny step whose effect on the body is undone and a manifold taken and given back, so that
+  // the physics loop itself never allocates (tests/experiments/loop_allocation_test.cc).
+  const btTransform pose = body_->getWorldTransform();
+  const btVector3 v = body_->getLinearVelocity();
+  const btVector3 w = body_->getAngularVelocity();
+  btPersistentManifold* held = bt_dispatcher_->getNewManifold(body_.get(), ground_->object());
+  bt_dispatcher_->setChassisNearGround(true);
+  bt_world_->stepSimulation(static_cast<btScalar>(1e-6), 0);
+  bt_dispatcher_->releaseManifold(held);
+  body_->setWorldTransform(pose);
+  body_->setInterpolationWorldTransform(pose);
+  body_->setLinearVelocity(v);
+  body_->setAngularVelocity(w);
+  body_->setInterpolationLinearVelocity(v);
+  body_->setInterpolationAngularVelocity(w);
+  body_->clearForces();
+  body_->updateInertiaTensor();
+  bt_world_->updateSingleAabb(body_.get());
+  btDbvt::ICollide ignore;
+  for (int k = 0; k < 2; ++k) {
+    btDbvt& tree = bt_broadphase_->m_sets[k];
+    tree.collideTTpersistentStack(tree.m_root, bt_broadphase_->m_sets[1 - k].m_root, ignore);
+  }
 }
 
 void BulletTractor::readChassis() {
@@ -400,6 +439,7 @@ void BulletTractor::step(double dt_s) {
 
   body_->applyCentralForce(toBt(force));
   body_->applyTorque(toBt(torque));
+  bt_dispatcher_->setChassisNearGround(chassisNearGround(dt_s));
   bt_world_->stepSimulation(static_cast<btScalar>(dt_s), 0);
   readChassis();
   t_s_ += dt_s;
@@ -419,6 +459,23 @@ void BulletTractor::accumulate(double dt_s) {
 }
 
 Eigen::Vector3d BulletTractor::rearAxleCentre_W() const { return p_W_ + R_WB_ * p_B_rear_axle_; }
+
+bool BulletTractor::chassisNearGround(double dt_s) const {
+  // Bullet's narrowphase runs while the box's lowest corner is within this of the highest ground
+  // under the box: Bullet's contact threshold (0.02 m) and a tick's fall at 40 m/s (0.04 m at
+  // 1 kHz). The gate is taken afresh before every step.
+  const double gate_m = 0.02 + 40.0 * dt_s;
+  double z_min = 1e300, x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+  for (const Eigen::Vector3d& c : p_B_box_all_) {
+    const Eigen::Vector3d p = p_W_ + R_WB_ * c;
+    z_min = std::min(z_min, p.z());
+    x_lo = std::min(x_lo, p.x());
+    x_hi = std::max(x_hi, p.x());
+    y_lo = std::min(y_lo, p.y());
+    y_hi = std::max(y_hi, p.y());
+  }
+  return !(z_min - ground_->maxHeightOver(x_lo, y_lo, x_hi, y_hi) > gate_m);
+}
 
 double BulletTractor::chassisClearance_m() const {
   double lowest = 1e300;

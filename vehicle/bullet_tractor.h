@@ -39,6 +39,22 @@ struct TractorEnergy {
   double total() const { return kinetic_j + potential_j + spring_j; }
 };
 
+/// Bullet's dispatcher, with the chassis–ground narrowphase switched off while the chassis is
+/// clearly above the ground. The ground's bounding box spans the whole field's heights, so the
+/// chassis overlaps it most of the time; the narrowphase would then test every grid triangle
+/// under the chassis on every tick, for a contact that only a roll-over or a deep rut makes.
+class ChassisGroundDispatcher : public btCollisionDispatcher {
+ public:
+  using btCollisionDispatcher::btCollisionDispatcher;
+  void setChassisNearGround(bool near) { near_ground_ = near; }
+  bool needsCollision(const btCollisionObject* a, const btCollisionObject* b) override {
+    return near_ground_ && btCollisionDispatcher::needsCollision(a, b);
+  }
+
+ private:
+  bool near_ground_ = true;
+};
+
 class BulletTractor final : public Plant {
  public:
   /// Places the tractor at rest on the terrain with its rear-axle centre at (x0.x, x0.y), heading
@@ -77,6 +93,8 @@ class BulletTractor final : public Plant {
 
  private:
   void readChassis();
+  void warmUpBullet();
+  bool chassisNearGround(double dt_s) const;
   void accumulate(double dt_s);
 
   TractorOptions options_;
@@ -84,19 +102,19 @@ class BulletTractor final : public Plant {
   Eigen::Vector3d origin_W_;
   // Bullet, in creation order (destroyed in reverse).
   std::unique_ptr<btDefaultCollisionConfiguration> bt_config_;
-  std::unique_ptr<btCollisionDispatcher> bt_dispatcher_;
+  std::unique_ptr<ChassisGroundDispatcher> bt_dispatcher_;
   std::unique_ptr<btDbvtBroadphase> bt_broadphase_;
   std::unique_ptr<btSequentialImpulseConstraintSolver> bt_solver_;
   std::unique_ptr<btDiscreteDynamicsWorld> bt_world_;
   std::unique_ptr<TerrainCollision> ground_;
-  std::unique_ptr<btBoxShape> box_shape_;
-  std::unique_ptr<btCompoundShape> chassis_shape_;
+  std::unique_ptr<btConvexHullShape> chassis_shape_;
   std::unique_ptr<btRigidBody> body_;
 
   // Geometry in B (origin at the centre of mass).
   std::array<Eigen::Vector3d, 4> p_B_hub_;  // front entries: offset from the pivot at zero angle
   Eigen::Vector3d p_B_pivot_, p_B_rear_axle_, p_B_antenna_, p_B_hitch_;
-  std::array<Eigen::Vector3d, 4> p_B_box_corner_;
+  std::array<Eigen::Vector3d, 4> p_B_box_corner_;  // the bottom four of p_B_box_all_
+  std::array<Eigen::Vector3d, 8> p_B_box_all_;
   std::array<const TireOptions*, 4> tire_;
   std::array<ContactArc, 4> arcs_;
   std::array<double, 4> nominal_load_n_;

@@ -22,3 +22,4 @@ ft_add_test(closed_loop_mhe_test SOURCES closed_loop_mhe_test.cc LIBS ft_experim
             LABELS accuracy)
 ft_add_test(closed_loop_bullet_test SOURCES closed_loop_bullet_test.cc LIBS ft_experiments
             LABELS accuracy)
+ft_add_test(loop_allocation_test SOURCES loop_allocation_test.cc LIBS ft_experiments)

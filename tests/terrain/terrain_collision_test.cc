@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <random>
+#include <vector>
 
 namespace ft {
 namespace {
@@ -140,6 +143,58 @@ TEST(TerrainCollisionTest, BoxSlidesOverFlatGridWithoutCatchingOnEdges) {
   EXPECT_LT(max_vz, 0.05);
   world.removeRigidBody(&body);
   world.removeCollisionObject(ground.object());
+}
+
+// The chassis' narrowphase gate relies on maxHeightOver() never being below the shape over the
+// rectangle: checked against a brute-force maximum over the strided grid vertices, on random
+// rectangles in, across and off the field; and it is not loose by more than its blocks.
+TEST(TerrainCollisionTest, MaxHeightOverBoundsTheShapeFromAboveAndStaysTight) {
+  const Terrain terrain(smallField());
+  TerrainCollisionOptions o;
+  o.stride = 4;
+  const TerrainCollision ground(terrain, o);
+  const double sp = ground.spacing_m();
+  const std::vector<float>& fine = terrain.heights();
+  // Maximum over the grid vertices within the rectangle grown by `grow` [m].
+  auto brute = [&](double x_lo, double y_lo, double x_hi, double y_hi, double grow) {
+    double m = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < ground.rows(); ++j) {
+      const double y = terrain.y0_m() + j * sp;
+      if (y < y_lo - grow || y > y_hi + grow) continue;
+      for (int i = 0; i < ground.cols(); ++i) {
+        const double x = terrain.x0_m() + i * sp;
+        if (x < x_lo - grow || x > x_hi + grow) continue;
+        const std::size_t k =
+            static_cast<std::size_t>(j * o.stride) * terrain.cols() + i * o.stride;
+        m = std::max(m, static_cast<double>(fine[k]));
+      }
+    }
+    return m;
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(terrain.x0_m() - 3.0,
+                                            terrain.x0_m() + (ground.cols() - 1) * sp + 3.0);
+  std::uniform_real_distribution<double> uy(terrain.y0_m() - 3.0,
+                                            terrain.y0_m() + (ground.rows() - 1) * sp + 3.0);
+  std::uniform_real_distribution<double> size(0.0, 4.0);
+  int inside = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const double x_lo = ux(rng), y_lo = uy(rng);
+    const double x_hi = x_lo + size(rng), y_hi = y_lo + size(rng);
+    const double got = ground.maxHeightOver(x_lo, y_lo, x_hi, y_hi);
+    // Every vertex of a cell that the rectangle touches lies within one spacing of it, so where
+    // no vertex does, the rectangle misses the grid.
+    const double lower = brute(x_lo, y_lo, x_hi, y_hi, sp);
+    if (std::isinf(lower)) {
+      EXPECT_TRUE(std::isinf(got) && got < 0.0) << "rectangle " << n << " misses the grid";
+      continue;
+    }
+    ++inside;
+    EXPECT_GE(got, lower) << "rectangle " << n;
+    // Blocks of two cells reach at most two spacings beyond the grown rectangle.
+    EXPECT_LE(got, brute(x_lo, y_lo, x_hi, y_hi, 3.0 * sp + 1e-9)) << "rectangle " << n;
+  }
+  EXPECT_GT(inside, 1000);  // most rectangles meet the grid (1457 with this seed)
 }
 
 }  // namespace

@@ -329,6 +329,29 @@ TEST(BulletTractorTest, SixtySecondsOfFullSteeringSweepsStayFiniteAndPhysical) {
   EXPECT_LE(std::abs(plant.steeringAngle_rad()), 40.0 * kDeg + 1e-12);
 }
 
+// The chassis meets the ground through Bullet only while it is near it (the narrowphase is gated
+// off above that, see ChassisGroundDispatcher): a chassis box set 3 cm into flat ground, with the
+// tires holding the tractor at its usual height, must be pushed out of it, not left inside.
+TEST(BulletTractorTest, AChassisSetIntoTheGroundIsPushedOutOfIt) {
+  const Terrain terrain(field(SoilType::kDryGrass, 0.0));
+  TractorOptions o = quietTractor(false);
+  o.chassis_clearance_m = -0.03;
+  BulletTractor plant(o, terrain, StateVec(0.0, 0.0, M_PI / 2, 0.0), 7);
+  const double start = plant.chassisClearance_m();
+  double late_min = 1.0;
+  double t = 0.0;
+  drive(
+      plant, 2.0, 0.001, [](double) { return Command{}; }, nullptr,
+      [&]() {
+        t += 0.001;
+        if (t > 1.0) late_min = std::min(late_min, plant.chassisClearance_m());
+      });
+  std::printf("chassis clearance %.4f m at the start, at least %.4f m after 1 s\n", start,
+              late_min);
+  EXPECT_LT(start, -0.025);
+  EXPECT_GT(late_min, -0.005);
+}
+
 SlipStats slipAtRate(double rate_hz) {
   const Terrain terrain(field(SoilType::kWetGrass));
   BulletTractor plant(quietTractor(true), terrain, StateVec(0.0, 0.0, M_PI / 2, 0.0), 5);
