@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <ostream>
 #include <string>
 
 namespace ft::ocp::testing {
@@ -53,6 +54,8 @@ enum class QpFamily {
 };
 inline constexpr int kQpFamilyCount = 8;
 const char* qpFamilyName(QpFamily family);
+/// GoogleTest prints a parameter with this (test names and listings show the family's name).
+inline void PrintTo(QpFamily family, std::ostream* os) { *os << qpFamilyName(family); }
 
 /// H = Q diag(lambda) Q' with lambda log-spaced over scale * [1, 10^log10_cond] and Q a random
 /// orthogonal matrix (QR of a Gaussian matrix, signs fixed).

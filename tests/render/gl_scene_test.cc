@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <ostream>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -200,6 +201,13 @@ TEST_P(SceneTest, TheEdgeBlendSoftensTheTractorsEdges) {
   EXPECT_LT(cv::countNonZero(changed), static_cast<int>(changed.total() / 10));
   EXPECT_EQ(cv::countNonZero(blended.reshape(1, 0).col(3) != 255), 0);
 }
+
+}  // namespace
+
+/// GoogleTest prints a parameter with this (found by argument-dependent lookup in ft).
+void PrintTo(GlBackend backend, std::ostream* os) { *os << glBackendName(backend); }
+
+namespace {
 
 INSTANTIATE_TEST_SUITE_P(Backends, SceneTest,
                          ::testing::Values(GlBackend::kOsMesa, GlBackend::kEgl),
