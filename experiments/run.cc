@@ -51,6 +51,21 @@ NmpcOptions nmpcOptionsFrom(const Scenario& sc) {
   return o;
 }
 
+namespace {
+
+/// The fault keys of one actuation sensor (sensors.<sensor>.bias_*, scale, stuck_*).
+ScalarSensorFaultOptions sensorFaultFrom(const Scenario& sc, const std::string& sensor,
+                                         const std::string& bias_key) {
+  ScalarSensorFaultOptions f;
+  f.bias = sc.getDouble("sensors." + sensor + "." + bias_key);
+  f.scale = sc.getDouble("sensors." + sensor + ".scale");
+  f.stuck_start_s = sc.getDouble("sensors." + sensor + ".stuck_start_s");
+  f.stuck_duration_s = sc.getDouble("sensors." + sensor + ".stuck_duration_s");
+  return f;
+}
+
+}  // namespace
+
 KinematicPlantOptions kinematicPlantOptionsFrom(const Scenario& sc) {
   KinematicPlantOptions o;
   o.kappa = sc.getDouble("kinematic.kappa");
@@ -64,6 +79,9 @@ KinematicPlantOptions kinematicPlantOptionsFrom(const Scenario& sc) {
   o.sensors.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");
   o.sensors.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
   o.sensors.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
+  o.sensors.steer_angle_fault = sensorFaultFrom(sc, "steer_angle", "bias_rad");
+  o.sensors.wheel_speed_fault = sensorFaultFrom(sc, "wheel_speed", "bias_mps");
+  o.sensors.steer_rate_fault = sensorFaultFrom(sc, "steer_rate", "bias_radps");
   return o;
 }
 
@@ -204,6 +222,9 @@ TractorOptions tractorOptionsFrom(const Scenario& sc) {
   s.steer_angle_sigma_rad = sc.getDouble("sensors.steer_angle.sigma_rad");
   s.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
   s.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");
+  s.steer_angle_fault = sensorFaultFrom(sc, "steer_angle", "bias_rad");
+  s.wheel_speed_fault = sensorFaultFrom(sc, "wheel_speed", "bias_mps");
+  s.steer_rate_fault = sensorFaultFrom(sc, "steer_rate", "bias_radps");
   GpsErrorOptions& g = s.gps;
   g.sigma_m = sc.getDouble("sensors.gps.sigma_m");
   g.tail_probability = sc.getDouble("sensors.gps.tail_probability");

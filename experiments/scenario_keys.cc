@@ -155,8 +155,20 @@ const std::vector<KeySpec>& scenarioKeys() {
     real("sensors.gps.dropout_rate_per_s", "1/s", 1.0 / 120.0, closed(0, 1), "Bullet tractor: rate of random GPS dropouts (fixes flagged invalid)"),
     real("sensors.gps.dropout_mean_s", "s", 1.0, closed(0, 600), "Bullet tractor: mean length of a random dropout"),
     real("sensors.steer_angle.sigma_rad", "rad", 0.01745, closed(0, 1), "steering-angle potentiometer noise σ_δ"),
+    real("sensors.steer_angle.bias_rad", "rad", 0.0, closed(-0.5, 0.5), "fault: calibration offset of the steering potentiometer, added to its reading"),
+    real("sensors.steer_angle.scale", "", 1.0, closed(0, 10), "fault: gain error of the steering potentiometer (reading = scale · δ + bias + noise)"),
+    real("sensors.steer_angle.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the potentiometer's reading freezes from here; negative = never"),
+    real("sensors.steer_angle.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the potentiometer stays stuck"),
     real("sensors.wheel_speed.sigma_mps", "m/s", 0.1, closed(0, 5), "wheel-speed sensor noise σ_u1"),
+    real("sensors.wheel_speed.bias_mps", "m/s", 0.0, closed(-5, 5), "fault: offset of the wheel-speed sensor, added to its reading"),
+    real("sensors.wheel_speed.scale", "", 1.0, closed(0, 10), "fault: gain error of the wheel-speed sensor, e.g. a wrong rolling radius"),
+    real("sensors.wheel_speed.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the wheel-speed reading freezes from here; negative = never"),
+    real("sensors.wheel_speed.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the wheel-speed sensor stays stuck"),
     real("sensors.steer_rate.sigma_radps", "rad/s", 0.1, closed(0, 5), "steering-rate sensor noise σ_u2"),
+    real("sensors.steer_rate.bias_radps", "rad/s", 0.0, closed(-1, 1), "fault: offset of the steering-rate sensor, added to its reading"),
+    real("sensors.steer_rate.scale", "", 1.0, closed(0, 10), "fault: gain error of the steering-rate sensor"),
+    real("sensors.steer_rate.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the steering-rate reading freezes from here; negative = never"),
+    real("sensors.steer_rate.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the steering-rate sensor stays stuck"),
   };
   // clang-format on
   return keys;

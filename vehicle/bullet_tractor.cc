@@ -89,7 +89,10 @@ BulletTractor::BulletTractor(const TractorOptions& options, const Terrain& terra
       gps_(options.sensors.gps, options.sensors.noise, seed),
       steer_rng_(seed, "sensors.steer_angle"),
       wheel_rng_(seed, "sensors.wheel_speed"),
-      rate_rng_(seed, "sensors.steer_rate") {
+      rate_rng_(seed, "sensors.steer_rate"),
+      steer_fault_(options.sensors.steer_angle_fault),
+      wheel_fault_(options.sensors.wheel_speed_fault),
+      rate_fault_(options.sensors.steer_rate_fault) {
   const TractorOptions& o = options_;
   const double l = o.wheelbase_m, a = o.cg_ahead_of_rear_axle_m, h = o.cg_height_m;
   tire_ = {&o.front, &o.front, &o.rear, &o.rear};
@@ -546,9 +549,9 @@ Measurement BulletTractor::sample() {
   y.gps_valid = fix.valid;
   const double nd = steer_rng_.normal(), nu1 = wheel_rng_.normal(), nu2 = rate_rng_.normal();
   const double k = o.sensors.noise ? 1.0 : 0.0;
-  y.delta_rad = delta + k * o.sensors.steer_angle_sigma_rad * nd;
-  y.u1_mps = truth_.u1_mps + k * o.sensors.wheel_speed_sigma_mps * nu1;
-  y.u2_radps = truth_.u2_radps + k * o.sensors.steer_rate_sigma_radps * nu2;
+  y.delta_rad = steer_fault_.read(t_s_, delta, k * o.sensors.steer_angle_sigma_rad * nd);
+  y.u1_mps = wheel_fault_.read(t_s_, truth_.u1_mps, k * o.sensors.wheel_speed_sigma_mps * nu1);
+  y.u2_radps = rate_fault_.read(t_s_, truth_.u2_radps, k * o.sensors.steer_rate_sigma_radps * nu2);
 
   last_sample_t_s_ = t_s_;
   last_delta_rad_ = delta;

@@ -142,6 +142,7 @@ class BulletTractor final : public Plant {
 
   GpsSensor gps_;
   RandomStream steer_rng_, wheel_rng_, rate_rng_;
+  ScalarSensorFault steer_fault_, wheel_fault_, rate_fault_;
   Truth truth_;
 };
 

@@ -10,7 +10,10 @@ KinematicPlant::KinematicPlant(const KinematicPlantOptions& options, const State
       gps_rng_(seed, "sensors.gps"),
       steer_rng_(seed, "sensors.steer_angle"),
       wheel_rng_(seed, "sensors.wheel_speed"),
-      rate_rng_(seed, "sensors.steer_rate") {
+      rate_rng_(seed, "sensors.steer_rate"),
+      steer_fault_(options.sensors.steer_angle_fault),
+      wheel_fault_(options.sensors.wheel_speed_fault),
+      rate_fault_(options.sensors.steer_rate_fault) {
   truth_.x = x0;
   truth_.kappa = options.kappa;
   truth_.mu = options.mu;
@@ -51,9 +54,9 @@ Measurement KinematicPlant::sample() {
   y.gps_W_m = Eigen::Vector2d(hs(0) + k * s.gps_sigma_m * nx, hs(1) + k * s.gps_sigma_m * ny);
   y.gps_valid = !(s.dropout_start_s >= 0.0 && t_s_ >= s.dropout_start_s - 1e-9 &&
                   t_s_ < s.dropout_start_s + s.dropout_duration_s - 1e-9);
-  y.delta_rad = hs(2) + k * s.steer_angle_sigma_rad * nd;
-  y.u1_mps = truth_.u1_mps + k * s.wheel_speed_sigma_mps * nu1;
-  y.u2_radps = truth_.u2_radps + k * s.steer_rate_sigma_radps * nu2;
+  y.delta_rad = steer_fault_.read(t_s_, hs(2), k * s.steer_angle_sigma_rad * nd);
+  y.u1_mps = wheel_fault_.read(t_s_, truth_.u1_mps, k * s.wheel_speed_sigma_mps * nu1);
+  y.u2_radps = rate_fault_.read(t_s_, truth_.u2_radps, k * s.steer_rate_sigma_radps * nu2);
   return y;
 }
 

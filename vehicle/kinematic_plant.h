@@ -10,18 +10,23 @@
 #include "engine/interfaces.h"
 #include "engine/random.h"
 #include "vehicle/kinematic_model.h"
+#include "vehicle/sensor_fault.h"
 
 namespace ft {
 
-/// Gaussian sensors of the paper (Sec. 5) and an optional GPS dropout.
+/// Gaussian sensors of the paper (Sec. 5), an optional GPS dropout, and faults of the actuation
+/// sensors.
 struct SimpleSensorOptions {
   bool noise = true;          ///< false: noise-free measurements
   double gps_sigma_m = 0.03;  ///< per axis [m]
   double steer_angle_sigma_rad = 0.01745;
   double wheel_speed_sigma_mps = 0.1;
   double steer_rate_sigma_radps = 0.1;
-  double dropout_start_s = -1.0;    ///< GPS invalid from here (negative: never) [s]
-  double dropout_duration_s = 0.0;  ///< for this long [s]
+  double dropout_start_s = -1.0;               ///< GPS invalid from here (negative: never) [s]
+  double dropout_duration_s = 0.0;             ///< for this long [s]
+  ScalarSensorFaultOptions steer_angle_fault;  ///< potentiometer [rad]
+  ScalarSensorFaultOptions wheel_speed_fault;  ///< [m/s]
+  ScalarSensorFaultOptions steer_rate_fault;   ///< [rad/s]
 };
 
 struct KinematicPlantOptions {
@@ -51,6 +56,7 @@ class KinematicPlant final : public Plant {
   // Integrals of the realized controls since the last sample.
   double int_u1_ = 0.0, int_u2_ = 0.0, int_t_ = 0.0;
   RandomStream gps_rng_, steer_rng_, wheel_rng_, rate_rng_;
+  ScalarSensorFault steer_fault_, wheel_fault_, rate_fault_;
   Truth truth_;
 };
 

@@ -10,6 +10,7 @@
 
 #include "terrain/terrain_collision.h"
 #include "vehicle/gps_sensor.h"
+#include "vehicle/sensor_fault.h"
 
 namespace ft {
 
@@ -52,7 +53,8 @@ struct DrivelineOptions {
   /// Front lead: front wheels' peripheral speed exceeds the rear's by this share in 4WD [-].
   double front_lead = 0.03;
   double torque_max_nm = 1200.0;  ///< axle torque limit (traction-limited class value) [N m]
-  double pedal_lag_s = 0.08;  ///< swash-plate servo first-order lag [s], > 0 (0.15 let a lifted wheel overspeed the carrier 2x)
+  double pedal_lag_s = 0.08;      ///< swash-plate servo first-order lag [s], > 0 (0.15 let a lifted
+                                  ///< wheel overspeed the carrier 2x)
   double kp_per_mps = 0.4;        ///< wheel-speed PID: pedal per m/s of error [1/(m/s)]
   double ki_per_m = 0.6;          ///< [1/m]
   double kd_per_mps2 = 0.0;       ///< [s/m]
@@ -80,13 +82,16 @@ struct ImplementOptions {
 
 /// Sensors of the paper (Sec. 5): RTK-GPS on the roll bar and the three actuation sensors.
 struct TractorSensorOptions {
-  bool noise = true;                       ///< false: noise-free measurements
-  double antenna_offset_m = 0.4;           ///< behind the rear axle [m]
-  double antenna_height_m = 2.0;           ///< above the ground at rest [m]
-  GpsErrorOptions gps;                     ///< the GPS error model
-  double steer_angle_sigma_rad = 0.01745;  ///< potentiometer [rad]
-  double wheel_speed_sigma_mps = 0.1;      ///< [m/s]
-  double steer_rate_sigma_radps = 0.1;     ///< [rad/s]
+  bool noise = true;                           ///< false: noise-free measurements
+  double antenna_offset_m = 0.4;               ///< behind the rear axle [m]
+  double antenna_height_m = 2.0;               ///< above the ground at rest [m]
+  GpsErrorOptions gps;                         ///< the GPS error model
+  double steer_angle_sigma_rad = 0.01745;      ///< potentiometer [rad]
+  double wheel_speed_sigma_mps = 0.1;          ///< [m/s]
+  double steer_rate_sigma_radps = 0.1;         ///< [rad/s]
+  ScalarSensorFaultOptions steer_angle_fault;  ///< potentiometer [rad]
+  ScalarSensorFaultOptions wheel_speed_fault;  ///< [m/s]
+  ScalarSensorFaultOptions steer_rate_fault;   ///< [rad/s]
 };
 
 struct TractorOptions {
