@@ -92,29 +92,36 @@ std::string joined(const Json& list) {
 /// command) differ; fieldtrack_version may differ (a rebuilt binary resumes its batch).
 void compareManifests(const fs::path& path, const Json& found, const Json& wanted) {
   const std::string where = path.string();
-  const std::string advice = "; rerun with the batch's options to resume it, or use another --out";
-  if (found.value("runs", -1) != wanted["runs"].get<int>()) {
-    throw ScenarioError(where, "",
-                        "this batch directory holds a batch of --runs " +
-                            std::to_string(found.value("runs", -1)) + "; this command has --runs " +
-                            std::to_string(wanted["runs"].get<int>()) + advice);
-  }
-  if (found.value("vary", Json::array()) != wanted["vary"]) {
-    throw ScenarioError(where, "",
-                        "this batch directory holds a batch made with " +
-                            joined(found.value("vary", Json::array())) + "; this command has " +
-                            joined(wanted["vary"]) + advice);
-  }
-  const Json found_scenario = found.value("scenario", Json::object());
-  for (const auto& [key, value] : wanted["scenario"].items()) {
-    const std::string was =
-        found_scenario.contains(key) ? found_scenario[key].get<std::string>() : "(no such key)";
-    if (was != value.get<std::string>()) {
-      throw ScenarioError(where, key,
-                          "this batch directory holds a batch with " + key + " = '" + was +
-                              "'; this command has " + key + " = '" + value.get<std::string>() +
-                              "'" + advice);
+  if (!found.is_object()) throw ScenarioError(where, "", "malformed batch manifest: not an object");
+  try {
+    const std::string advice =
+        "; rerun with the batch's options to resume it, or use another --out";
+    if (found.value("runs", -1) != wanted["runs"].get<int>()) {
+      throw ScenarioError(where, "",
+                          "this batch directory holds a batch of --runs " +
+                              std::to_string(found.value("runs", -1)) +
+                              "; this command has --runs " +
+                              std::to_string(wanted["runs"].get<int>()) + advice);
     }
+    if (found.value("vary", Json::array()) != wanted["vary"]) {
+      throw ScenarioError(where, "",
+                          "this batch directory holds a batch made with " +
+                              joined(found.value("vary", Json::array())) + "; this command has " +
+                              joined(wanted["vary"]) + advice);
+    }
+    const Json found_scenario = found.value("scenario", Json::object());
+    for (const auto& [key, value] : wanted["scenario"].items()) {
+      const std::string was =
+          found_scenario.contains(key) ? found_scenario[key].get<std::string>() : "(no such key)";
+      if (was != value.get<std::string>()) {
+        throw ScenarioError(where, key,
+                            "this batch directory holds a batch with " + key + " = '" + was +
+                                "'; this command has " + key + " = '" + value.get<std::string>() +
+                                "'" + advice);
+      }
+    }
+  } catch (const Json::exception& e) {  // a field of the wrong type in the manifest on disk
+    throw ScenarioError(where, "", std::string("malformed batch manifest: ") + e.what());
   }
 }
 
@@ -135,11 +142,15 @@ BatchPlan planFromManifest(const fs::path& dir) {
                         "no batch manifest: is " + dir.string() + " a batch directory?");
   }
   const Json j = readJsonFile(path);
-  Scenario sc = Scenario::defaults();
-  for (const auto& [key, value] : j.at("scenario").items()) {
-    sc.set(key, value.get<std::string>(), path.string());
+  try {
+    Scenario sc = Scenario::defaults();
+    for (const auto& [key, value] : j.at("scenario").items()) {
+      sc.set(key, value.get<std::string>(), path.string());
+    }
+    return BatchPlan(sc, j.at("runs").get<int>(), j.at("vary").get<std::vector<std::string>>());
+  } catch (const Json::exception& e) {  // a missing field, or one of the wrong type
+    throw ScenarioError(path.string(), "", std::string("malformed batch manifest: ") + e.what());
   }
-  return BatchPlan(sc, j.at("runs").get<int>(), j.at("vary").get<std::vector<std::string>>());
 }
 
 // ---- Children ----------------------------------------------------------------------------------

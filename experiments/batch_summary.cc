@@ -173,7 +173,10 @@ RunRecord readRunRecord(const BatchPlan& plan, const std::string& batch_dir, int
     }
   } else if (fs::exists(dir / "failure.json")) {
     r.status = RunStatus::kFailed;
-    r.failure = readJson(dir / "failure.json").value("reason", "");
+    const Json j = readJson(dir / "failure.json");
+    const auto reason = j.is_object() ? j.find("reason") : j.end();
+    r.failure = reason != j.end() && reason->is_string() ? reason->get<std::string>()
+                                                         : "(failure.json gives no reason)";
   }
   return r;
 }

@@ -21,7 +21,8 @@ struct ScenarioArgs {
   std::string file;
   std::string preset;
   std::vector<std::string> sets;
-  long long seed = -1;
+  long long seed = 0;
+  CLI::Option* seed_option = nullptr;  ///< given on the command line?
 };
 
 void addScenarioOptions(CLI::App* app, ScenarioArgs& a) {
@@ -29,7 +30,7 @@ void addScenarioOptions(CLI::App* app, ScenarioArgs& a) {
   app->add_option("--preset", a.preset, "preset: paper, dry, mud, hard");
   app->add_option("--set", a.sets, "override a scenario key: --set key=value (repeatable)")
       ->allow_extra_args(false);
-  app->add_option("--seed", a.seed, "random seed (same as --set seed=N)");
+  a.seed_option = app->add_option("--seed", a.seed, "random seed (same as --set seed=N)");
 }
 
 /// The options of `fieldtrack video` (and their defaults for `run --video`).
@@ -68,7 +69,10 @@ ft::Scenario resolveScenario(const ScenarioArgs& a) {
   if (!a.preset.empty()) sc.applyPreset(a.preset);
   if (!a.file.empty()) sc.mergeYamlFile(a.file);
   for (const std::string& s : a.sets) sc.set(s);
-  if (a.seed >= 0) sc.set("seed", std::to_string(a.seed), "--seed");
+  // Through the registry, so a seed out of range gets the same error as --set seed=N.
+  if (a.seed_option != nullptr && a.seed_option->count() > 0) {
+    sc.set("seed", std::to_string(a.seed), "--seed");
+  }
   return sc;
 }
 

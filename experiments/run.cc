@@ -127,12 +127,15 @@ MheOptions mheOptionsFrom(const Scenario& sc) {
   }
   o.mu_heuristic_factor = sc.getDouble("mhe.mu_heuristic_factor");
   o.max_qp_iterations = static_cast<int>(sc.getInt("mhe.max_qp_iterations"));
-  for (double s : {o.gps_sigma_m, o.steer_angle_sigma_rad, o.wheel_speed_sigma_mps,
-                   o.steer_rate_sigma_radps}) {
-    if (!(s > 0.0)) {
-      throw ScenarioError("scenario", "sensors",
-                          "the MHE weighs measurements by 1/sigma^2: every sensor sigma must be "
-                          "positive (use sensors.noise=false for noise-free measurements)");
+  for (const char* key : {"sensors.gps.sigma_m", "sensors.steer_angle.sigma_rad",
+                          "sensors.wheel_speed.sigma_mps", "sensors.steer_rate.sigma_radps"}) {
+    if (!(sc.getDouble(key) > 0.0)) {
+      throw ScenarioError("scenario", key,
+                          std::string("key '") + key +
+                              "': the MHE weighs measurements by 1/sigma^2, so every sensor "
+                              "sigma must be positive; found " +
+                              sc.text(key) +
+                              " (use sensors.noise=false for noise-free measurements)");
     }
   }
   return o;
@@ -323,7 +326,12 @@ RunResult runScenario(const Scenario& sc, const LoopHooks& hooks) {
     try {
       return Simulator(so, *plant, *estimator, *controller, r.recorder);
     } catch (const SimulatorError& e) {
-      throw ScenarioError("scenario", "sample.period_s", e.what());
+      // The periods fit or not together; no one key is at fault.
+      throw ScenarioError("scenario", "",
+                          "physics.rate_hz " + sc.text("physics.rate_hz") +
+                              ", actuation.period_s " + sc.text("actuation.period_s") +
+                              " and sample.period_s " + sc.text("sample.period_s") +
+                              " do not fit: " + e.what());
     }
   }();
   if (hooks.before_loop) hooks.before_loop();

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -231,6 +232,22 @@ TEST(Batch, MergeNamesTheMissingShardAndRuns) {
   const auto s = readJson(root / "b" / "batch_summary.json");
   EXPECT_FALSE(s["complete"].get<bool>());
   EXPECT_EQ(s["missing_runs"], nlohmann::json::array({2, 3}));
+}
+
+TEST(Batch, AMalformedManifestIsNamedNotCrashedOn) {
+  const fs::path root = freshDir("ft_batch_manifest");
+  const fs::path dir = root / "b";
+  fs::create_directories(dir);
+  for (const char* manifest :
+       {R"({"runs": "three", "vary": [], "scenario": {}})", R"({"vary": [], "scenario": {}})",
+        R"({"runs": 2, "vary": [], "scenario": {"seed": 7}})", "[1, 2]"}) {
+    std::ofstream(dir / "batch_manifest.json") << manifest;
+    const auto r = fieldtrack("batch --merge " + dir.string());
+    EXPECT_NE(r.exit_code, 0) << manifest;
+    EXPECT_NE(r.output.find("batch_manifest.json"), std::string::npos) << manifest << r.output;
+    EXPECT_NE(r.output.find("malformed batch manifest"), std::string::npos)
+        << manifest << "\n" << r.output;
+  }
 }
 
 TEST(Batch, BadOptionsAreErrorsThatWriteNothing) {

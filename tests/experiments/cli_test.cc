@@ -7,8 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+
+#include "experiments/scenario.h"
 
 namespace {
 
@@ -41,6 +45,15 @@ TEST(Cli, UnknownKeyIsNamedWithASuggestionAndNothingIsWritten) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("unknown key 'nmpc.horizn'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("nmpc.horizon"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, NegativeSeedIsRejectedLikeTheSeedKey) {
+  const fs::path out = tempDir("ft_cli_seed");
+  const Result r = fieldtrack("run --seed -5 --out " + out.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("'seed'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("-5"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -101,8 +114,20 @@ TEST(Cli, RunWritesTheContractedRunDirectory) {
 TEST(Cli, KeysListsEveryKeyWithItsUnit) {
   const Result r = fieldtrack("keys");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.output.find("nmpc.weight_u2"), std::string::npos);
-  EXPECT_NE(r.output.find("kinematic.kappa"), std::string::npos);
+  // Every registered key has a line of its own that starts with its name and shows its unit.
+  std::map<std::string, std::string> lines;
+  std::istringstream in(r.output);
+  for (std::string line; std::getline(in, line);) {
+    const std::string name = line.substr(0, line.find(' '));
+    if (!name.empty()) lines[name] = line;
+  }
+  for (const ft::KeySpec& k : ft::scenarioKeys()) {
+    const auto it = lines.find(k.name);
+    ASSERT_NE(it, lines.end()) << k.name << " is not listed";
+    const std::string unit = k.unit.empty() ? "-" : k.unit;
+    EXPECT_NE(it->second.find(" " + unit + " "), std::string::npos)
+        << k.name << ": unit '" << unit << "' missing from: " << it->second;
+  }
 }
 
 TEST(Cli, BenchJsonHasTheNmpcPhases) {
