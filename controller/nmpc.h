@@ -3,7 +3,7 @@
 // real-time iteration per sample (Sec. 4.2; DESIGN.md section 5): multiple shooting, generalized
 // Gauss–Newton, full condensing, a dense dual active-set QP on the factor from the preparation.
 //
-//   min  sum_{i=0}^{N-1} |s_i - m(x_i, u_i)|^2_D + |(x_ref, y_ref)_N - (x, y)_N|^2_E
+//   min  1/2 ( sum_{i=0}^{N-1} |s_i - m(x_i, u_i)|^2_D + |(x_ref, y_ref)_N - (x, y)_N|^2_E )
 //        + rho s + 1/2 w_s s^2
 //   s.t. x_{i+1} = F(x_i, u_i, p),  |u2_i| <= u2_max,  u1_min <= u1_i <= u1_max,
 //        -delta_max - s <= delta_i <= delta_max + s  (i = 1..N),  s >= 0
@@ -11,7 +11,8 @@
 // m(x, u) = (x, y, u1, u2), s_i = (x_ref(t_k+i), y_ref(t_k+i), u1_hat_k, 0). Stage 0 is included.
 // The steering-angle bounds are soft with one slack s shared by all nodes and an exact penalty
 // rho (an L-infinity penalty), so an estimate beyond +-35 deg never makes the QP infeasible while
-// keeping the QP at NU N + 1 variables.
+// keeping the QP at NU N + 1 variables. The factor 1/2 on the tracking terms (Gauss–Newton's
+// 1/2 |r|^2) leaves the tracking optimum as Eq. 5's; it only sets the scale rho is measured in.
 // Deviation from DESIGN.md section 4, made on purpose: p is embedded like x_0 rather than lagged by
 // one sample. The shooting state is z = (x, p) with p' = 0, so the preparation linearizes at the
 // previous p and the feedback phase takes the new p through the same gradient update as x_0.

@@ -39,7 +39,9 @@ class CourseInitializer {
   bool have_first_ = false;
   bool ready_ = false;
   Eigen::Vector2d first_fix_ = Eigen::Vector2d::Zero();
-  double wheel_travel_m_ = 0.0;  // integral of the measured wheel speed since the first fix
+  // Sum of the measured wheel speeds since the first fix; only its sign is used (driving backwards
+  // turns the course around), so the sample period is left out.
+  double wheel_travel_m_ = 0.0;
   double heading_rad_ = 0.0;
 };
 

@@ -57,9 +57,9 @@ TEST(PathTracker, PurePursuitTracksThePaperPatternToCentimetres) {
   EXPECT_LT(meanError(PathTrackerOptions::Law::kPurePursuit, 0.9, 0.8), 0.03);
 }
 
-TEST(PathTracker, StanleyTracksThePaperPatternWithItsRearAxleInsideTheTurns) {
-  // Stanley keeps the front axle on the path; the rear axle runs about 0.2 m inside the 5 m
-  // turns, so its time-based error stays near that, but not far beyond.
+TEST(PathTracker, StanleyTracksThePaperPatternToWithinATenthOfAMetre) {
+  // Not to centimetres like pure pursuit: Stanley keeps the front axle on the path, and the rear
+  // axle, which is scored, runs about 0.2 m inside the 5 m turns.
   const double e = meanError(PathTrackerOptions::Law::kStanley, 0.9, 0.8);
   EXPECT_LT(e, 0.1);
 }

@@ -214,7 +214,8 @@ AugVec newestNode(const KinematicModel& model, const MheOptions& opt, const Solu
   return z;
 }
 
-void checkRecordedWindow(double kappa, double mu, int sample, bool damped) {
+void checkRecordedWindow(double kappa, double mu, int sample, bool damped,
+                         bool expect_upper_bound_active = false) {
   const KinematicModel model;
   MheOptions opt;
   // Undamped: the plain Gauss–Newton real-time iteration; damped: the default LM term on p.
@@ -266,6 +267,11 @@ void checkRecordedWindow(double kappa, double mu, int sample, bool damped) {
   const bool bound_active = (z_opt.tail<kNp>().array() > win.param_max - 1e-8).any() ||
                             (z_opt.tail<kNp>().array() < win.param_min + 1e-8).any();
   EXPECT_TRUE(certified || bound_active) << "Ipopt status " << status;
+  if (expect_upper_bound_active) {
+    EXPECT_TRUE((z_opt.tail<kNp>().array() > win.param_max - 1e-8).any())
+        << "no parameter on its upper bound: kappa " << z_opt(Ix::kappa) << ", mu "
+        << z_opt(Ix::mu);
+  }
   const Solution ipopt = nlp->solution;
 
   Mhe gn_solver = est.mhe();
@@ -311,8 +317,8 @@ TEST(MheOracle, SlipWindowGaussNewtonReachesIpoptsOptimumAndOneRtiIsClose) {
 }
 
 TEST(MheOracle, NoSlipWindowWithTheUpperBoundActive) {
-  checkRecordedWindow(1.0, 1.0, 125, true);
-  checkRecordedWindow(1.0, 1.0, 120, false);
+  checkRecordedWindow(1.0, 1.0, 125, true, true);
+  checkRecordedWindow(1.0, 1.0, 120, false, true);
 }
 
 }  // namespace

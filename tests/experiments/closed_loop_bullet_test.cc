@@ -56,7 +56,8 @@ std::string list(const std::vector<double>& v) {
 }
 
 // The paper's real tractor: 0.26 m (strips) and 0.60 m (headland turns) mean, 0.68 / 1.54 m max.
-// The issue asks for a quarter better in the mean and a p95 under three quarters of the max.
+// Issue 5 asks for medians of at most 0.20 / 0.45 m (mean) and 0.50 / 1.15 m (p95): about a
+// quarter better than those (0.195 m would be exactly a quarter on the strips).
 TEST(ClosedLoopBullet, PaperScenarioTracksAQuarterBetterThanThePapersTractor) {
   std::vector<double> strip_mean, head_mean, strip_p95, head_p95, kappa_mae, kappa_mae_window;
   for (int seed = 1; seed <= kSeeds; ++seed) {

@@ -429,18 +429,30 @@ TEST(BulletTractorTest, SameSeedGivesByteIdenticalTruthAndMeasurements) {
 }
 
 // The GPS dropout reaches the estimator as invalid fixes; the antenna sits 0.4 m behind the rear
-// axle (2 m up, so the error stays within a few cm of roll and pitch plus the noise).
+// axle: the fixes' residual to that point has no bias along the heading (an offset of 0.2 or
+// 0.6 m would leave one of 0.2 m) and scatters by the noise and the roll bar's sway (2 m up).
 TEST(BulletTractorTest, GpsDropoutIsFlaggedAndTheAntennaSitsBehindTheRearAxle) {
   const std::vector<Record> r = noisyRun(12);
+  double along_sum = 0.0, sq_sum = 0.0;
+  int n = 0;
   for (const Record& s : r) {
     const bool in_dropout = s.y.t_s >= 2.0 - 1e-9 && s.y.t_s < 3.0 - 1e-9;
     EXPECT_EQ(s.y.gps_valid, !in_dropout) << s.y.t_s;
     if (!s.y.gps_valid) continue;
     const double b = s.truth.x(Ix::beta);
-    const Eigen::Vector2d h(s.truth.x(Ix::x) - 0.4 * std::cos(b),
-                            s.truth.x(Ix::y) - 0.4 * std::sin(b));
-    EXPECT_LT((s.y.gps_W_m - h).norm(), 0.4) << s.y.t_s;
+    const Eigen::Vector2d heading(std::cos(b), std::sin(b));
+    const Eigen::Vector2d h = s.truth.x.head<2>() - 0.4 * heading;
+    const Eigen::Vector2d e = s.y.gps_W_m - h;
+    along_sum += e.dot(heading);
+    sq_sum += e.squaredNorm();
+    ++n;
   }
+  ASSERT_GT(n, 30);  // 41 samples in 8 s, 5 of them in the dropout
+  const double along_mean = along_sum / n, rms = std::sqrt(sq_sum / n);
+  std::printf("GPS residual to the antenna: mean along the heading %.4f m, RMS %.4f m (%d fixes)\n",
+              along_mean, rms, n);
+  EXPECT_LT(std::abs(along_mean), 0.05);
+  EXPECT_LT(rms, 0.15);
 }
 
 // The pivoting front axle keeps both front wheels loaded on bumps; the rigid rear axle does not.
