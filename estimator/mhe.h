@@ -18,7 +18,7 @@
 //
 // P_e is the arrival-cost root P_L with the paper's mu heuristic (Sec. 6): when fewer than two of
 // the window's steering-angle readings exceed 10 deg, mu's column is multiplied by sqrt(10)
-// (its weight by 10), and mu's weight is never below a floor. The newest reading is not known when
+// (its weight by 10), and in such a window mu's weight is never below a floor. The newest reading is not known when
 // the Hessian is prepared; the count uses the window's known readings and the predicted delta of
 // the newest node. P_L and zbar follow the smoothed EKF update (estimator/arrival_cost.h) once the
 // window is full; beta is never wrapped.

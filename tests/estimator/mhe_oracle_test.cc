@@ -104,6 +104,10 @@ class MheNlp : public Ipopt::TNLP {
       x_l[i] = -2e19;
       x_u[i] = 2e19;
     }
+    // In a GPS outage the MHE holds the first node's pose (Mhe::setBounds): so does the oracle.
+    for (int i = Ix::x; i <= Ix::beta; ++i) {
+      if (win_.pose_held) x_l[i] = x_u[i] = start_.z0(i);
+    }
     for (int p = Ix::kappa; p <= Ix::mu; ++p) {
       if (win_.params_held) {
         x_l[p] = x_u[p] = start_.z0(p);

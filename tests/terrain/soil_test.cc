@@ -38,7 +38,13 @@ TEST(SoilTest, PresetsOrderedFromFirmToSoft) {
 TEST(SoilTest, DefaultTableHoldsThePresets) {
   const SoilTable t = defaultSoilTable();
   for (int i = 0; i < kSoilTypes; ++i) {
-    EXPECT_EQ(t[i].friction_coefficient, soilPreset(static_cast<SoilType>(i)).friction_coefficient);
+    const SoilParams p = soilPreset(static_cast<SoilType>(i));
+    EXPECT_EQ(t[i].cohesion_pa, p.cohesion_pa) << "soil " << i;
+    EXPECT_EQ(t[i].friction_angle_rad, p.friction_angle_rad) << "soil " << i;
+    EXPECT_EQ(t[i].shear_modulus_m, p.shear_modulus_m) << "soil " << i;
+    EXPECT_EQ(t[i].friction_coefficient, p.friction_coefficient) << "soil " << i;
+    EXPECT_EQ(t[i].rolling_resistance, p.rolling_resistance) << "soil " << i;
+    EXPECT_EQ(t[i].draft_factor, p.draft_factor) << "soil " << i;
   }
 }
 
