@@ -43,6 +43,7 @@ struct TractorEnergy {
 /// clearly above the ground. The ground's bounding box spans the whole field's heights, so the
 /// chassis overlaps it most of the time; the narrowphase would then test every grid triangle
 /// under the chassis on every tick, for a contact that only a roll-over or a deep rut makes.
+/// The tractor's world holds only these two objects, so the gate is one flag for every pair.
 class ChassisGroundDispatcher : public btCollisionDispatcher {
  public:
   using btCollisionDispatcher::btCollisionDispatcher;
