@@ -45,6 +45,19 @@ PhaseStats phaseStats(std::vector<double> v) {
   return s;
 }
 
+SignedStats signedStats(const std::vector<double>& values) {
+  SignedStats s;
+  s.count = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  double sum = 0;
+  for (double x : values) sum += x;
+  s.mean = sum / values.size();
+  double sq = 0;
+  for (double x : values) sq += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(sq / values.size());
+  return s;
+}
+
 double headingDifference(double a, double b) {
   double d = std::remainder(a - b, 2.0 * M_PI);
   if (d <= -M_PI) d += 2.0 * M_PI;
@@ -62,6 +75,9 @@ struct Collector {
   SegmentStats stats() const {
     return {errorStats(all), errorStats(strips), errorStats(headlands)};
   }
+  SegmentSignedStats signedStats() const {
+    return {ft::signedStats(all), ft::signedStats(strips), ft::signedStats(headlands)};
+  }
 };
 
 }  // namespace
@@ -69,7 +85,7 @@ struct Collector {
 RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Reference& reference,
                           const MetricsOptions& o) {
   RunMetrics m;
-  Collector e_true, e_est, xte;
+  Collector e_true, e_est, xte, along, lateral;
   std::vector<double> beta_err, kappa_err, mu_err;
   double kappa_abs_sum = 0, kappa_abs_window_sum = 0;
   int kappa_strip_count = 0;
@@ -97,6 +113,10 @@ RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Refere
     const Eigen::Vector2d p_ref(d.ref.x_m, d.ref.y_m);
     d.time_error_true_m = (p_true - p_ref).norm();
     d.time_error_est_m = (p_est - p_ref).norm();
+    const Eigen::Vector2d tangent(std::cos(d.ref.heading_rad), std::sin(d.ref.heading_rad));
+    const Eigen::Vector2d left(-tangent.y(), tangent.x());
+    d.along_track_true_m = (p_true - p_ref).dot(tangent);
+    d.lateral_true_m = (p_true - p_ref).dot(left);
     const Projection proj = reference.project(p_true, s_progress, o.cross_track_window_m);
     s_progress = proj.s_m;
     d.cross_track_true_m = proj.distance_m;
@@ -110,6 +130,8 @@ RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Refere
       e_true.add(d.segment, d.time_error_true_m);
       e_est.add(d.segment, d.time_error_est_m);
       xte.add(d.segment, d.cross_track_true_m);
+      along.add(d.segment, d.along_track_true_m);
+      lateral.add(d.segment, d.lateral_true_m);
       beta_err.push_back(headingDifference(r.estimate.x(Ix::beta), r.truth.x(Ix::beta)));
       kappa_err.push_back(r.estimate.p(Ix::p_kappa) - r.truth.kappa);
       while (window_first < k && r.t_s - samples[window_first].t_s > o.kappa_window_s + tol)
@@ -157,6 +179,8 @@ RunMetrics computeMetrics(const std::vector<SampleRecord>& samples, const Refere
   m.time_error_true = e_true.stats();
   m.time_error_est = e_est.stats();
   m.cross_track_true = xte.stats();
+  m.along_track_true = along.signedStats();
+  m.lateral_true = lateral.signedStats();
   auto rms = [](const std::vector<double>& v) {
     if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
     double s = 0;

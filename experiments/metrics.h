@@ -30,6 +30,18 @@ struct SegmentStats {
   ErrorStats all, strips, headlands;
 };
 
+/// Mean and (population) standard deviation of a signed quantity; NaN when the set is empty.
+struct SignedStats {
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double sd = std::numeric_limits<double>::quiet_NaN();
+  int count = 0;
+};
+SignedStats signedStats(const std::vector<double>& values);
+
+struct SegmentSignedStats {
+  SignedStats all, strips, headlands;
+};
+
 struct PhaseStats {
   double mean = 0, p50 = 0, p99 = 0, max = 0;
   int count = 0;
@@ -41,6 +53,9 @@ struct SampleDerived {
   Segment segment = Segment::kApproach;
   ReferencePoint ref;
   double time_error_true_m = 0, time_error_est_m = 0, cross_track_true_m = 0;
+  /// The true time-based error in the reference's frame at t: along its tangent (+ = ahead of
+  /// the reference point, - = lagging) and along its left normal (+ = left of it) [m].
+  double along_track_true_m = 0, lateral_true_m = 0;
 };
 
 struct MetricsOptions {
@@ -59,6 +74,9 @@ struct MetricsOptions {
 
 struct RunMetrics {
   SegmentStats time_error_true, time_error_est, cross_track_true;
+  /// The true time-based error split into a lag (along the reference) and an offset (across it):
+  /// their means are biases, their spreads the rest.
+  SegmentSignedStats along_track_true, lateral_true;
   double approach_duration_s = 0, approach_max_m = 0;
   double beta_rmse_rad = 0, kappa_rmse = 0;
   /// Mean |kappa_hat - kappa_true| over the scored strip samples, against the true kappa of the

@@ -367,6 +367,16 @@ Json segmentJson(const SegmentStats& s) {
               {"headlands", statsJson(s.headlands)}};
 }
 
+Json signedJson(const SignedStats& s) {
+  return Json{{"mean", number(s.mean)}, {"sd", number(s.sd)}, {"count", s.count}};
+}
+
+Json segmentJson(const SegmentSignedStats& s) {
+  return Json{{"all", signedJson(s.all)},
+              {"strips", signedJson(s.strips)},
+              {"headlands", signedJson(s.headlands)}};
+}
+
 Json phaseJson(const PhaseStats& s) {
   return Json{{"mean", s.mean}, {"p50", s.p50}, {"p99", s.p99}, {"max", s.max}};
 }
@@ -408,6 +418,8 @@ Json summaryJson(const Scenario& sc, const RunResult& r) {
       {"time_error_true_m", segmentJson(m.time_error_true)},
       {"time_error_est_m", segmentJson(m.time_error_est)},
       {"cross_track_true_m", segmentJson(m.cross_track_true)},
+      {"along_track_true_m", segmentJson(m.along_track_true)},
+      {"lateral_true_m", segmentJson(m.lateral_true)},
       {"approach", {{"duration_s", m.approach_duration_s}, {"max_m", m.approach_max_m}}}};
   j["estimation"] = {{"beta_rmse_rad", number(m.beta_rmse_rad)},
                      {"kappa_rmse", number(m.kappa_rmse)},
@@ -451,7 +463,7 @@ void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResu
       "cmd_u1_mps,cmd_u2_radps,true_u1_mps,true_u2_radps,meas_gps_x_m,meas_gps_y_m,gps_valid,"
       "meas_delta_rad,meas_u1_mps,meas_u2_radps,time_error_true_m,time_error_est_m,"
       "cross_track_true_m,qp_status,qp_iterations,active_constraints,slack_rad,fallback,"
-      "est_qp_status,est_qp_iterations,est_chi2\n";
+      "est_qp_status,est_qp_iterations,est_chi2,along_track_true_m,lateral_true_m\n";
   char line[1024];
   const auto& samples = r.recorder.samples();
   for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -461,7 +473,7 @@ void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResu
         line, sizeof line,
         "%.3f,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
         "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,"
-        "%.10g,%.10g,%d,%d,%d,%.10g,%d,%d,%d,%.10g\n",
+        "%.10g,%.10g,%d,%d,%d,%.10g,%d,%d,%d,%.10g,%.10g,%.10g\n",
         s.t_s, segmentName(d.segment), d.ref.x_m, d.ref.y_m, s.truth.x(Ix::x), s.truth.x(Ix::y),
         s.estimate.x(Ix::x), s.estimate.x(Ix::y), s.truth.x(Ix::beta), s.estimate.x(Ix::beta),
         s.truth.x(Ix::delta), s.estimate.x(Ix::delta), s.truth.kappa, s.estimate.p(Ix::p_kappa),
@@ -470,7 +482,7 @@ void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResu
         s.y.u1_mps, s.y.u2_radps, d.time_error_true_m, d.time_error_est_m, d.cross_track_true_m,
         s.controller.qp_status, s.controller.qp_iterations, s.controller.active_constraints,
         s.controller.slack_rad, s.controller.fallback ? 1 : 0, s.estimator.qp_status,
-        s.estimator.qp_iterations, s.estimator.chi2);
+        s.estimator.qp_iterations, s.estimator.chi2, d.along_track_true_m, d.lateral_true_m);
     csv += line;
   }
   writeFileAtomically(d / "samples.csv", csv);
