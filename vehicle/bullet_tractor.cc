@@ -121,9 +121,9 @@ BulletTractor::BulletTractor(const TractorOptions& options, const Terrain& terra
   const double x_lo = -a - 0.45, x_hi = l - a + 0.55, y_half = 0.4;
   const double z_lo = o.chassis_clearance_m - h, z_hi = 1.3 - h;
   for (int k = 0; k < 4; ++k) {
-    p_B_box_corner_[k] = Eigen::Vector3d(k < 2 ? x_hi : x_lo, (k % 2) ? -y_half : y_half, z_lo);
-    p_B_box_all_[k] = p_B_box_corner_[k];
-    p_B_box_all_[k + 4] = Eigen::Vector3d(p_B_box_corner_[k].x(), p_B_box_corner_[k].y(), z_hi);
+    const double x = k < 2 ? x_hi : x_lo, y = (k % 2) ? -y_half : y_half;
+    p_B_box_corner_[k] = Eigen::Vector3d(x, y, z_lo);
+    p_B_box_corner_[k + 4] = Eigen::Vector3d(x, y, z_hi);
   }
 
   bt_config_ = std::make_unique<btDefaultCollisionConfiguration>();
@@ -469,7 +469,7 @@ bool BulletTractor::chassisNearGround(double dt_s) const {
   // 1 kHz). The gate is taken afresh before every step.
   const double gate_m = 0.02 + 40.0 * dt_s;
   double z_min = 1e300, x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
-  for (const Eigen::Vector3d& c : p_B_box_all_) {
+  for (const Eigen::Vector3d& c : p_B_box_corner_) {
     const Eigen::Vector3d p = p_W_ + R_WB_ * c;
     z_min = std::min(z_min, p.z());
     x_lo = std::min(x_lo, p.x());
@@ -482,8 +482,8 @@ bool BulletTractor::chassisNearGround(double dt_s) const {
 
 double BulletTractor::chassisClearance_m() const {
   double lowest = 1e300;
-  for (const Eigen::Vector3d& c : p_B_box_corner_) {
-    const Eigen::Vector3d p = p_W_ + R_WB_ * c;
+  for (int k = 0; k < 4; ++k) {  // the bottom corners
+    const Eigen::Vector3d p = p_W_ + R_WB_ * p_B_box_corner_[k];
     lowest = std::min(lowest, p.z() - terrain_.height(p.x(), p.y()));
   }
   return lowest;

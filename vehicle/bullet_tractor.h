@@ -114,8 +114,7 @@ class BulletTractor final : public Plant {
   // Geometry in B (origin at the centre of mass).
   std::array<Eigen::Vector3d, 4> p_B_hub_;  // front entries: offset from the pivot at zero angle
   Eigen::Vector3d p_B_pivot_, p_B_rear_axle_, p_B_antenna_, p_B_hitch_;
-  std::array<Eigen::Vector3d, 4> p_B_box_corner_;  // the bottom four of p_B_box_all_
-  std::array<Eigen::Vector3d, 8> p_B_box_all_;
+  std::array<Eigen::Vector3d, 8> p_B_box_corner_;  // the bottom four first, then the top four
   std::array<const TireOptions*, 4> tire_;
   std::array<ContactArc, 4> arcs_;
   std::array<double, 4> nominal_load_n_;
