@@ -1,7 +1,10 @@
 add_library(ft_controller
+  controller_registry.cc
+  lqr_controller.cc
   nmpc.cc
   nmpc_controller.cc
   path_tracker.cc
   reference.cc
+  reference_registry.cc
 )
 target_link_libraries(ft_controller PUBLIC ft_vehicle)

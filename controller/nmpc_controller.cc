@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace ft {
 
@@ -69,6 +70,61 @@ Command NmpcController::feedback(const Estimate& estimate, double t_s) {
 void NmpcController::prepare(double t_next_s) {
   fillReferences(t_next_s);
   nmpc_.prepare(true);
+}
+
+NmpcOptions nmpcOptionsFrom(const ScenarioReader& sc) {
+  NmpcOptions o;
+  o.horizon = static_cast<int>(sc.getInt("nmpc.horizon"));
+  o.sample_period_s = sc.getDouble("sample.period_s");
+  o.integrator_steps = static_cast<int>(sc.getInt("nmpc.integrator_steps"));
+  o.weight_x = sc.getDouble("nmpc.weight_x");
+  o.weight_y = sc.getDouble("nmpc.weight_y");
+  o.weight_u1 = sc.getDouble("nmpc.weight_u1");
+  o.weight_u2 = sc.getDouble("nmpc.weight_u2");
+  o.terminal_weight_x = sc.getDouble("nmpc.terminal_weight_x");
+  o.terminal_weight_y = sc.getDouble("nmpc.terminal_weight_y");
+  o.steer_rate_max_radps = sc.getRadians("nmpc.steer_rate_max_degps");
+  o.steer_angle_max_rad = sc.getRadians("nmpc.steer_angle_max_deg");
+  o.speed_min_mps = sc.getDouble("nmpc.speed_min_mps");
+  o.speed_max_mps = sc.getDouble("nmpc.speed_max_mps");
+  o.soft_penalty = sc.getDouble("nmpc.soft_penalty");
+  o.levenberg_marquardt = sc.getDouble("nmpc.levenberg_marquardt");
+  o.max_qp_iterations = static_cast<int>(sc.getInt("nmpc.max_qp_iterations"));
+  o.max_failures = o.horizon;
+  if (o.speed_min_mps > o.speed_max_mps) {
+    throw ScenarioError("scenario", "nmpc.speed_min_mps",
+                        "must not exceed nmpc.speed_max_mps (" + sc.text("nmpc.speed_max_mps") +
+                            " m/s), found " + sc.text("nmpc.speed_min_mps"));
+  }
+  return o;
+}
+
+ControllerComponent nmpcComponent() {
+  using namespace keys;
+  ControllerComponent c;
+  c.name = "nmpc";
+  c.description = "the paper's nonlinear MPC on the kinematic slip model, Sec. 4";
+  // clang-format off
+  c.keys = {
+    integer("nmpc.horizon", 15, closed(2, 60), "prediction horizon N, in sample periods (Sec. 4.1)"),
+    real("nmpc.weight_x", "1/m^2", 1.0, closed(0, 1e6), "stage weight on the x position error (D of Eq. 5)"),
+    real("nmpc.weight_y", "1/m^2", 1.0, closed(0, 1e6), "stage weight on the y position error (D of Eq. 5)"),
+    real("nmpc.weight_u1", "s^2/m^2", 5.0, closed(0, 1e6), "stage weight on the wheel speed's deviation from the MHE's estimate"),
+    real("nmpc.weight_u2", "s^2/rad^2", 5.0, closed(0, 1e6), "stage weight on the steering rate"),
+    real("nmpc.terminal_weight_x", "1/m^2", 10.0, closed(0, 1e6), "terminal weight on the x position error (E of Eq. 5)"),
+    real("nmpc.terminal_weight_y", "1/m^2", 10.0, closed(0, 1e6), "terminal weight on the y position error (E of Eq. 5)"),
+    real("nmpc.speed_min_mps", "m/s", 0.0, closed(-5, 10), "lower bound on the wheel speed u1"),
+    real("nmpc.soft_penalty", "1/rad", 1000.0, closed(0, 1e9), "exact-penalty weight on the steering-angle slack"),
+    real("nmpc.levenberg_marquardt", "", 0.0, closed(0, 1e6), "Levenberg-Marquardt term added to the Gauss-Newton Hessian's diagonal"),
+    integer("nmpc.max_qp_iterations", 100, closed(1, 10000), "iteration limit of the QP solver in one sample"),
+  };
+  // clang-format on
+  c.make = [](const ScenarioReader& sc,
+              const ControllerContext& ctx) -> std::unique_ptr<Controller> {
+    return std::make_unique<NmpcController>(ctx.model, nmpcOptionsFrom(sc), ctx.reference,
+                                            ctx.fixed_params);
+  };
+  return c;
 }
 
 }  // namespace ft

@@ -2,6 +2,7 @@
 // The NMPC as the loop's Controller: the time-based reference fills the node references, the
 // estimate becomes z0 = (x_hat, p_hat), and the preparation phase runs after the command is out.
 
+#include "controller/controller_registry.h"
 #include "controller/nmpc.h"
 #include "controller/reference.h"
 #include "engine/interfaces.h"
@@ -31,5 +32,12 @@ class NmpcController final : public Controller {
   bool initialized_ = false;
   SolverHealth health_;
 };
+
+/// The NMPC's options from the scenario (nmpc.*, Ts). Throws ScenarioError naming the key when the
+/// speed bounds cross.
+NmpcOptions nmpcOptionsFrom(const ScenarioReader& sc);
+
+/// The NMPC's registration: its keys (nmpc.*) and factory.
+ControllerComponent nmpcComponent();
 
 }  // namespace ft

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <utility>
+#include <vector>
 
 namespace ft {
 namespace {
@@ -56,6 +59,78 @@ Command PathTracker::feedback(const Estimate& e, double t_s) {
   health_.plan_max_abs_delta_rad = std::abs(delta_des);
   health_.plan_max_abs_u2_radps = std::abs(c.u2_radps);
   return c;
+}
+
+PathTrackerOptions pathTrackerOptionsFrom(const ScenarioReader& sc, PathTrackerOptions::Law law) {
+  PathTrackerOptions o;
+  o.law = law;
+  o.wheelbase_m = sc.getDouble("vehicle.wheelbase_m");
+  o.steer_rate_max_radps = sc.getRadians("nmpc.steer_rate_max_degps");
+  o.steer_angle_max_rad = sc.getRadians("nmpc.steer_angle_max_deg");
+  o.speed_max_mps = sc.getDouble("nmpc.speed_max_mps");
+  o.sample_period_s = sc.getDouble("sample.period_s");
+  o.steer_gain_1ps = sc.getDouble("tracker.steer_gain_1ps");
+  o.progress_gain_1ps = sc.getDouble("tracker.progress_gain_1ps");
+  o.lookahead_m = sc.getDouble("tracker.lookahead_m");
+  o.lookahead_gain_s = sc.getDouble("tracker.lookahead_gain_s");
+  o.stanley_gain = sc.getDouble("tracker.stanley_gain");
+  o.stanley_soft_mps = sc.getDouble("tracker.stanley_soft_mps");
+  return o;
+}
+
+namespace {
+
+using namespace keys;
+
+/// The loop gains both baselines share.
+std::vector<KeySpec> trackerLoopKeys() {
+  // clang-format off
+  return {
+    real("tracker.steer_gain_1ps", "1/s", 5.0, closed(0.1, 100), "pure pursuit and Stanley: gain of the steering-rate loop on the steering-angle error"),
+    real("tracker.progress_gain_1ps", "1/s", 0.5, closed(0, 10), "pure pursuit and Stanley: gain of the wheel speed on the along-track lag behind the time-based reference"),
+  };
+  // clang-format on
+}
+
+ControllerComponent trackerComponent(PathTrackerOptions::Law law, std::string name,
+                                     std::string description, std::vector<KeySpec> law_keys) {
+  ControllerComponent c;
+  c.name = std::move(name);
+  c.description = std::move(description);
+  c.keys = trackerLoopKeys();
+  for (const KeySpec& k : trackerLoopKeys()) c.tunable_keys.push_back(k.name);
+  for (KeySpec& k : law_keys) {
+    c.tunable_keys.push_back(k.name);
+    c.keys.push_back(std::move(k));
+  }
+  c.make = [law](const ScenarioReader& sc,
+                 const ControllerContext& ctx) -> std::unique_ptr<Controller> {
+    return std::make_unique<PathTracker>(pathTrackerOptionsFrom(sc, law), ctx.reference,
+                                         ctx.fixed_params);
+  };
+  return c;
+}
+
+}  // namespace
+
+ControllerComponent purePursuitComponent() {
+  // clang-format off
+  return trackerComponent(PathTrackerOptions::Law::kPurePursuit, "pure_pursuit",
+      "pure pursuit (Coulter 1992) on the rear axle, the geometric baseline", {
+    real("tracker.lookahead_m", "m", 1.5, closed(0.1, 20), "pure pursuit: lookahead distance at standstill"),
+    real("tracker.lookahead_gain_s", "s", 0.5, closed(0, 10), "pure pursuit: lookahead growth with speed"),
+  });
+  // clang-format on
+}
+
+ControllerComponent stanleyComponent() {
+  // clang-format off
+  return trackerComponent(PathTrackerOptions::Law::kStanley, "stanley",
+      "Stanley (Hoffmann et al. 2007) on the front axle, the second geometric baseline", {
+    real("tracker.stanley_gain", "1/s", 1.5, closed(0, 50), "Stanley: gain on the front axle's cross-track error"),
+    real("tracker.stanley_soft_mps", "m/s", 0.5, closed(0.01, 10), "Stanley: softening speed of the cross-track term"),
+  });
+  // clang-format on
 }
 
 }  // namespace ft

@@ -21,6 +21,7 @@
 
 #include <string>
 
+#include "controller/controller_registry.h"
 #include "controller/reference.h"
 #include "engine/interfaces.h"
 
@@ -59,5 +60,12 @@ class PathTracker final : public Controller {
   double s_progress_m_ = 0.0;
   SolverHealth health_;
 };
+
+/// A baseline's options from the scenario (tracker.*, the NMPC's actuator bounds, Ts).
+PathTrackerOptions pathTrackerOptionsFrom(const ScenarioReader& sc, PathTrackerOptions::Law law);
+
+/// The registrations of pure pursuit and Stanley: the tracker.* keys and their gains to tune.
+ControllerComponent purePursuitComponent();
+ControllerComponent stanleyComponent();
 
 }  // namespace ft

@@ -2,6 +2,7 @@ add_library(ft_engine
   ocp/qp_kkt.cc
   ocp/qp_solver.cc
   random.cc
+  scenario_key.cc
   simulator.cc
 )
 target_include_directories(ft_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)

@@ -32,17 +32,23 @@ struct EstimatorHealth {
   ParamVec p_raw = ParamVec::Ones();  ///< unclamped (kappa, mu) before any safety clamp [-]
 };
 
-class Plant {
+/// Where the ground truth comes from: the plant, and nothing else. Only the `truth` estimator and
+/// the recorder read it; no estimator is handed the truth through its interface.
+class TruthSource {
  public:
-  virtual ~Plant() = default;
+  virtual ~TruthSource() = default;
+  /// Ground truth at the last sample.
+  virtual Truth truth() const = 0;
+};
+
+class Plant : public TruthSource {
+ public:
   /// Latest command reaches the actuators (called on actuation ticks).
   virtual void actuate(const Command& cmd) = 0;
   /// Advance the physics by one tick of dt_s.
   virtual void step(double dt_s) = 0;
   /// Sensor sample at the current time (closes the interval statistics for the truth).
   virtual Measurement sample() = 0;
-  /// Ground truth at the last sample.
-  virtual Truth truth() const = 0;
   virtual double time_s() const = 0;
 };
 
@@ -50,9 +56,8 @@ class Estimator {
  public:
   virtual ~Estimator() = default;
   virtual std::string name() const = 0;
-  /// Estimation phase: embed the newest measurement. The truth is passed for the `truth`
-  /// estimator only; every other estimator must ignore it.
-  virtual Estimate estimate(const Measurement& y, const Truth& truth) = 0;
+  /// Estimation phase: embed the newest measurement.
+  virtual Estimate estimate(const Measurement& y) = 0;
   /// Preparation phase for the next sample, knowing the command just issued.
   virtual void prepare(const Command& issued) = 0;
   virtual bool hasPhases() const { return false; }

@@ -94,7 +94,7 @@ double Simulator::run() {
       rec.y.t_s = rec.t_s;
       rec.truth = plant_.truth();
       const auto t0 = Clock::now();
-      rec.estimate = estimator_.estimate(rec.y, rec.truth);
+      rec.estimate = estimator_.estimate(rec.y);
       const auto t1 = Clock::now();
       rec.command = controller_.feedback(rec.estimate, rec.t_s);
       const auto t2 = Clock::now();

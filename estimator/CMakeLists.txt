@@ -2,6 +2,7 @@ add_library(ft_estimator
   arrival_cost.cc
   course_initializer.cc
   ekf.cc
+  estimator_registry.cc
   mhe.cc
   mhe_estimator.cc
   truth_estimator.cc

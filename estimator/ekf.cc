@@ -5,6 +5,8 @@
 
 #include <Eigen/LU>
 
+#include "estimator/mhe_estimator.h"
+
 namespace ft {
 
 Ekf::Ekf(const KinematicModel& model, const EkfOptions& options, bool fixed_params)
@@ -78,7 +80,7 @@ EkfEstimator::EkfEstimator(const KinematicModel& model, const EkfOptions& option
       ekf_(model, options, fixed_params),
       course_(options.startup) {}
 
-Estimate EkfEstimator::estimate(const Measurement& y, const Truth&) {
+Estimate EkfEstimator::estimate(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
   const Vec3 ys(y.gps_W_m.x(), y.gps_W_m.y(), y.delta_rad);
   if (!started_) {
@@ -116,6 +118,29 @@ Estimate EkfEstimator::estimate(const Measurement& y, const Truth&) {
   health_.param_out_of_bounds =
       (p_raw.array() < options_.param_min).any() || (p_raw.array() > options_.param_max).any();
   return e;
+}
+
+EkfOptions ekfOptionsFrom(const ScenarioReader& sc) {
+  const MheOptions m = mheOptionsFrom(sc);
+  EkfOptions o;
+  o.sample_period_s = m.sample_period_s;
+  o.integrator_steps = m.integrator_steps;
+  o.gps_sigma_m = m.gps_sigma_m;
+  o.steer_angle_sigma_rad = m.steer_angle_sigma_rad;
+  o.wheel_speed_sigma_mps = m.wheel_speed_sigma_mps;
+  o.steer_rate_sigma_radps = m.steer_rate_sigma_radps;
+  o.param_min = m.param_min;
+  return o;
+}
+
+EstimatorComponent ekfComponent() {
+  EstimatorComponent c;
+  c.name = "ekf";
+  c.description = "extended Kalman filter of the same augmented state, the baseline of Sec. 6";
+  c.make = [](const ScenarioReader& sc, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
+    return std::make_unique<EkfEstimator>(ctx.model, ekfOptionsFrom(sc), ctx.fixed_params);
+  };
+  return c;
 }
 
 }  // namespace ft

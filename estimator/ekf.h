@@ -21,6 +21,7 @@
 #include "engine/interfaces.h"
 #include "engine/ocp/rk4_sensitivity.h"
 #include "estimator/course_initializer.h"
+#include "estimator/estimator_registry.h"
 #include "vehicle/kinematic_model.h"
 
 namespace ft {
@@ -87,7 +88,7 @@ class EkfEstimator final : public Estimator {
   EkfEstimator(const KinematicModel& model, const EkfOptions& options, bool fixed_params);
 
   std::string name() const override { return "ekf"; }
-  Estimate estimate(const Measurement& y, const Truth& truth) override;
+  Estimate estimate(const Measurement& y) override;
   void prepare(const Command&) override {}
   EstimatorHealth health() const override { return health_; }
 
@@ -102,5 +103,11 @@ class EkfEstimator final : public Estimator {
   Eigen::Vector2d last_fix_ = Eigen::Vector2d::Zero();
   EstimatorHealth health_;
 };
+
+/// The EKF's options from the scenario: the MHE's weights and bounds, so both see the same noise.
+EkfOptions ekfOptionsFrom(const ScenarioReader& sc);
+
+/// The EKF's registration (no keys of its own: it reads the MHE's sensor weights and bounds).
+EstimatorComponent ekfComponent();
 
 }  // namespace ft

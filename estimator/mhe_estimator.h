@@ -11,6 +11,7 @@
 
 #include "engine/interfaces.h"
 #include "estimator/course_initializer.h"
+#include "estimator/estimator_registry.h"
 #include "estimator/mhe.h"
 
 namespace ft {
@@ -21,7 +22,7 @@ class MheEstimator final : public Estimator {
   MheEstimator(const KinematicModel& model, const MheOptions& options, bool fixed_params);
 
   std::string name() const override { return "mhe"; }
-  Estimate estimate(const Measurement& y, const Truth& truth) override;
+  Estimate estimate(const Measurement& y) override;
   void prepare(const Command& issued) override;
   bool hasPhases() const override { return true; }
   EstimatorHealth health() const override { return health_; }
@@ -47,5 +48,12 @@ class MheEstimator final : public Estimator {
   Eigen::Vector2d last_fix_ = Eigen::Vector2d::Zero();
   EstimatorHealth health_;
 };
+
+/// The MHE's options from the scenario (mhe.*, the sensor sigmas as its weights, Ts). Throws
+/// ScenarioError naming the key for a sensor sigma of 0.
+MheOptions mheOptionsFrom(const ScenarioReader& sc);
+
+/// The MHE's registration: its keys (mhe.*) and factory.
+EstimatorComponent mheComponent();
 
 }  // namespace ft

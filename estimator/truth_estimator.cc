@@ -5,7 +5,8 @@
 
 namespace ft {
 
-Estimate TruthEstimator::estimate(const Measurement&, const Truth& truth) {
+Estimate TruthEstimator::estimate(const Measurement&) {
+  const Truth truth = source_.truth();
   Estimate e;
   e.x = truth.x;
   if (fixed_params_) {
@@ -20,6 +21,16 @@ Estimate TruthEstimator::estimate(const Measurement&, const Truth& truth) {
   }
   e.u1_hat_mps = truth.u1_mps;
   return e;
+}
+
+EstimatorComponent truthEstimatorComponent() {
+  EstimatorComponent c;
+  c.name = "truth";
+  c.description = "the plant's true state and slip passed through, to judge a controller alone";
+  c.make = [](const ScenarioReader&, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
+    return std::make_unique<TruthEstimator>(ctx.truth, ctx.fixed_params);
+  };
+  return c;
 }
 
 }  // namespace ft

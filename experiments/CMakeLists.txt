@@ -5,10 +5,13 @@ add_library(ft_experiments
   batch_summary.cc
   bench.cc
   bootstrap.cc
+  components.cc
   metrics.cc
+  plugin.cc
   process_pool.cc
   report.cc
   run.cc
+  run_directory.cc
   scenario.cc
   scenario_keys.cc
   tune.cc
@@ -17,9 +20,11 @@ add_library(ft_experiments
 )
 target_link_libraries(ft_experiments PUBLIC ft_estimator ft_controller ft_render ft_video
                       PkgConfig::YAMLCPP
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_dependencies(ft_experiments ft_version)
 
 add_executable(fieldtrack main.cc)
 target_link_libraries(fieldtrack PRIVATE ft_experiments CLI11::CLI11)
+# Plug-ins resolve the fieldtrack symbols they use against the executable that loads them.
+set_target_properties(fieldtrack PROPERTIES ENABLE_EXPORTS ON)

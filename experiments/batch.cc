@@ -383,6 +383,10 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
                                    std::string("--out"), run_dir.string()}) {
         c.argv.push_back(a);
       }
+      for (const std::string& p : options.plugins) {
+        c.argv.push_back("--plugin");
+        c.argv.push_back(p);
+      }
       c.env_overrides = kChildEnvironment;
       c.stdout_path = (run_dir / "stdout.txt").string();
       c.stderr_path = (run_dir / "stderr.txt").string();

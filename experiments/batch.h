@@ -27,6 +27,7 @@ struct BatchOptions {
   int jobs = 0;                   ///< children at a time; 0 = the CPUs this process may use
   std::string shard;              ///< "" or "I/N"
   std::string out_dir;
+  std::vector<std::string> plugins;  ///< plug-ins every run loads (absolute paths)
 };
 
 /// Runs (or resumes) the batch of `base` into options.out_dir. Returns the exit status: 0 when

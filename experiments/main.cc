@@ -8,8 +8,10 @@
 
 #include "experiments/batch.h"
 #include "experiments/bench.h"
+#include "experiments/plugin.h"
 #include "experiments/report.h"
 #include "experiments/run.h"
+#include "experiments/run_directory.h"
 #include "experiments/tune.h"
 #include "experiments/video.h"
 #include "render/batch_figures.h"
@@ -18,6 +20,7 @@
 namespace {
 
 struct ScenarioArgs {
+  std::vector<std::string> plugins;
   std::string file;
   std::string preset;
   std::vector<std::string> sets;
@@ -25,7 +28,14 @@ struct ScenarioArgs {
   CLI::Option* seed_option = nullptr;  ///< given on the command line?
 };
 
+void addPluginOption(CLI::App* app, std::vector<std::string>& plugins) {
+  app->add_option("--plugin", plugins,
+                  "load a plug-in (a shared library) that registers components (repeatable)")
+      ->allow_extra_args(false);
+}
+
 void addScenarioOptions(CLI::App* app, ScenarioArgs& a) {
+  addPluginOption(app, a.plugins);
   app->add_option("scenario", a.file, "scenario YAML file (default: the built-in paper scenario)");
   app->add_option("--preset", a.preset, "preset: paper, dry, mud, hard");
   app->add_option("--set", a.sets, "override a scenario key: --set key=value (repeatable)")
@@ -102,7 +112,12 @@ int main(int argc, char** argv) {
   bench->add_option("--samples", bench_samples, "closed-loop samples to time (at least)")
       ->check(CLI::Range(1, 10000000));
 
+  std::vector<std::string> keys_plugins, components_plugins;
   CLI::App* keys = app.add_subcommand("keys", "list every scenario key");
+  addPluginOption(keys, keys_plugins);
+  CLI::App* components = app.add_subcommand(
+      "components", "list the registered plants, estimators, controllers, references and soils");
+  addPluginOption(components, components_plugins);
 
   std::string figures_dir;
   CLI::App* figures_cmd = app.add_subcommand(
@@ -160,6 +175,13 @@ int main(int argc, char** argv) {
   }
 
   try {
+    for (const std::vector<std::string>* list :
+         {&run_args.plugins, &bench_args.plugins, &tune_args.plugins, &batch_args.plugins,
+          &keys_plugins, &components_plugins}) {
+      for (const std::string& p : *list) ft::loadPlugin(p);
+    }
+    batch_options.plugins.clear();
+    for (const ft::LoadedPlugin& p : ft::loadedPlugins()) batch_options.plugins.push_back(p.path);
     if (*run) {
       const ft::Scenario sc = resolveScenario(run_args);
       const ft::RunResult r = ft::runScenario(sc);
@@ -225,6 +247,13 @@ int main(int argc, char** argv) {
       std::cout << ft::Scenario::keysTable();
       return 0;
     }
+    if (*components) {
+      std::cout << ft::componentsTable();
+      return 0;
+    }
+  } catch (const ft::PluginError& e) {
+    std::cerr << "fieldtrack: error: " << e.what() << "\n";
+    return 2;
   } catch (const ft::ScenarioError& e) {
     std::cerr << "fieldtrack: error: " << e.what() << "\n";
     return 2;

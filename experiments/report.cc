@@ -1,4 +1,5 @@
 #include "experiments/report.h"
+#include "experiments/run_directory.h"
 #include "render/paper_table1.h"
 
 #include <cmath>

@@ -3,14 +3,18 @@
 
 #include "experiments/scenario.h"
 
+#include "engine/component_registry.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <system_error>
@@ -24,7 +28,6 @@ namespace fs = std::filesystem;
 // The same type as Scenario::Value (a private name there).
 using Value = std::variant<bool, long long, double, std::string>;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kSuggestionsMax = 3;
 constexpr std::size_t kCommentColumnMax = 40;  // wider values do not push every comment right
 
@@ -255,6 +258,8 @@ Value parseValue(const KeySpec& k, const std::string& text, const std::string& w
 }
 
 struct Registry {
+  std::vector<KeySpec> keys;
+  std::uint64_t generation = 0;  ///< componentGeneration() it was built at
   std::unordered_map<std::string, std::size_t> index;
   std::map<std::string, std::string> sections;  ///< section name -> its first key
   std::vector<std::string> names;
@@ -298,7 +303,8 @@ void checkSpec(const KeySpec& k) {
 
 Registry buildRegistry() {
   Registry r;
-  const std::vector<KeySpec>& keys = scenarioKeys();
+  r.keys = buildScenarioKeys();
+  const std::vector<KeySpec>& keys = r.keys;
   std::vector<std::string> open;  // sections of the previous key
   std::map<std::string, bool> closed;
   for (std::size_t i = 0; i < keys.size(); ++i) {
@@ -335,9 +341,16 @@ Registry buildRegistry() {
   return r;
 }
 
+/// The registry, rebuilt when a component was registered since it was built (a plug-in).
 const Registry& registry() {
-  static const Registry r = buildRegistry();
-  return r;
+  static std::unique_ptr<Registry> r;
+  if (!r || r->generation != componentGeneration()) {
+    auto fresh = std::make_unique<Registry>(buildRegistry());
+    // Read after building: the first build registers the built-in components.
+    fresh->generation = componentGeneration();
+    r = std::move(fresh);
+  }
+  return *r;
 }
 
 std::optional<std::size_t> keyIndex(const std::string& name) {
@@ -522,25 +535,14 @@ std::vector<std::string> splitLines(const std::string& s) {
 
 // ---- Public ------------------------------------------------------------------------------------
 
-std::string formatDoubleExact(double v) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  if (ec != std::errc()) throw std::logic_error("formatDoubleExact: buffer too small");
-  return std::string(buffer, end);
-}
-
-ScenarioError::ScenarioError(const std::string& where, const std::string& key,
-                             const std::string& message)
-    : std::runtime_error(where.empty() ? message : where + ": " + message),
-      where_(where),
-      key_(key) {}
-
 const KeySpec* findScenarioKey(std::string_view name) {
   const std::optional<std::size_t> index = keyIndex(std::string(name));
   return index ? &scenarioKeys()[*index] : nullptr;
 }
 
-Scenario Scenario::defaults() { return Scenario(registry().defaults); }
+const std::vector<KeySpec>& scenarioKeys() { return registry().keys; }
+
+Scenario Scenario::defaults() { return Scenario(registry().defaults, registry().generation); }
 
 Scenario Scenario::fromPreset(const std::string& name) {
   Scenario s = defaults();
@@ -601,6 +603,9 @@ void Scenario::set(const std::string& key, const std::string& value, const std::
 
 void Scenario::setFromText(std::size_t index, const std::string& text, const std::string& where,
                            const std::string& base_dir) {
+  if (generation_ != registry().generation) {
+    throw std::logic_error("Scenario: made before a plug-in registered components; make it anew");
+  }
   values_[index] = parseValue(scenarioKeys()[index], text, where, base_dir);
 }
 
@@ -608,6 +613,10 @@ const Scenario::Value& Scenario::valueOf(const std::string& key, const char* get
                                          std::initializer_list<KeyType> types) const {
   const std::optional<std::size_t> index = keyIndex(key);
   if (!index) throw std::logic_error(std::string(getter) + ": unknown key '" + key + "'");
+  if (generation_ != registry().generation) {
+    throw std::logic_error(std::string(getter) +
+                           ": scenario made before a plug-in registered components");
+  }
   const KeyType type = scenarioKeys()[*index].type;
   if (std::find(types.begin(), types.end(), type) == types.end()) {
     throw std::logic_error(std::string(getter) + ": key '" + key + "' is of type " +
@@ -633,13 +642,6 @@ std::string Scenario::getString(const std::string& key) const {
       valueOf(key, "Scenario::getString", {KeyType::kString, KeyType::kPath, KeyType::kEnum}));
 }
 
-double Scenario::getRadians(const std::string& key) const {
-  if (!endsWith(key, "_deg") && !endsWith(key, "_degps")) {
-    throw std::logic_error("Scenario::getRadians: key '" + key + "' is not in degrees");
-  }
-  return getDouble(key) * kPi / 180.0;
-}
-
 std::string Scenario::text(const std::string& key) const {
   return valueText(valueOf(key, "Scenario::text",
                            {KeyType::kBool, KeyType::kInt, KeyType::kDouble, KeyType::kString,
@@ -647,6 +649,7 @@ std::string Scenario::text(const std::string& key) const {
 }
 
 std::string Scenario::toYaml(const std::string& fieldtrack_version) const {
+  valueOf("seed", "Scenario::toYaml", {KeyType::kInt});  // checks the registry's generation
   struct Line {
     std::string body, comment;
   };
@@ -689,6 +692,7 @@ std::string Scenario::toYaml(const std::string& fieldtrack_version) const {
 }
 
 nlohmann::json Scenario::toJson() const {
+  valueOf("seed", "Scenario::toJson", {KeyType::kInt});  // checks the registry's generation
   nlohmann::json root = nlohmann::json::object();
   const std::vector<KeySpec>& keys = scenarioKeys();
   for (std::size_t i = 0; i < keys.size(); ++i) {

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+
 #include <cstddef>
 #include <initializer_list>
 #include <stdexcept>
@@ -22,39 +24,23 @@
 #include <variant>
 #include <vector>
 
+#include "engine/scenario_key.h"
+
 namespace ft {
 
-/// Type of a scenario key's value.
-enum class KeyType {
-  kBool,    ///< `true` or `false`, nothing else
-  kInt,     ///< a decimal integer (1.5 and 1e3 are rejected)
-  kDouble,  ///< a finite decimal number
-  kString,  ///< any text
-  kPath,    ///< a file name: "" = none; else it must exist, and relative names are resolved
-            ///< against the scenario file's folder (the working folder for --set) and stored
-            ///< absolute, so a written scenario replays from anywhere
-  kEnum,    ///< one of `choices`
-};
-
-/// Everything known about one scenario key.
-struct KeySpec {
-  std::string name;  ///< dotted name, e.g. "nmpc.horizon"; YAML nests at the dots
-  KeyType type = KeyType::kString;
-  std::string unit;           ///< "" for dimensionless quantities and counts
-  std::string default_value;  ///< canonical text of the default (as toYaml() writes it)
-  double min = 0.0;           ///< range of kInt and kDouble keys; -inf / +inf where unbounded
-  double max = 0.0;
-  bool min_open = false;             ///< the range excludes min
-  bool max_open = false;             ///< the range excludes max
-  std::vector<std::string> choices;  ///< the values of a kEnum key
-  std::string doc;                   ///< one line
-};
-
-/// The registry, in its documented order (top-level keys, then one section after the other);
-/// toYaml(), toJson() and keysTable() follow this order. Checked for consistency on first use
-/// (unique names, valid defaults, degrees only in _deg/_degps keys): a broken table throws
-/// std::logic_error.
+/// The registry: the loop's keys and those of every registered component, grouped in sections (a
+/// section's keys follow one another, in the order the section first appears); toYaml(), toJson()
+/// and keysTable() follow this order. Built on first use and again after a plug-in registers
+/// components; checked for consistency each time (unique names, valid defaults, degrees only in
+/// _deg/_degps keys): a broken table throws std::logic_error.
 const std::vector<KeySpec>& scenarioKeys();
+
+/// The key table as the registrations declare it, unchecked (scenario_keys.cc).
+std::vector<KeySpec> buildScenarioKeys();
+
+/// For `fieldtrack components`: every registered component by kind, with its origin, description
+/// and the keys it owns.
+std::string componentsTable();
 
 /// The registry entry called `name`, or nullptr.
 const KeySpec* findScenarioKey(std::string_view name);
@@ -69,27 +55,10 @@ struct Preset {
 /// The presets: paper (the defaults), dry, mud, hard.
 const std::vector<Preset>& scenarioPresets();
 
-/// Shortest text that reads back as exactly `v` (std::to_chars); every double a scenario writes.
-std::string formatDoubleExact(double v);
-
-/// A configuration error a user can fix. what() is "WHERE: MESSAGE", where WHERE is
-/// "FILE:LINE:COLUMN" (1-based) for YAML, "--set" for overrides, or "preset 'NAME'".
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(const std::string& where, const std::string& key, const std::string& message);
-  /// Where the bad input came from ("" when nowhere in particular).
-  const std::string& where() const { return where_; }
-  /// The key at fault ("" when the error is not about one key, e.g. malformed YAML).
-  const std::string& key() const { return key_; }
-
- private:
-  std::string where_;
-  std::string key_;
-};
-
 /// A value for every key of the registry. A mutating call that throws leaves the scenario as it
-/// was. Getting an unknown key or with the wrong type is a programming error: std::logic_error.
-class Scenario {
+/// was. Getting an unknown key or with the wrong type is a programming error: std::logic_error,
+/// and so is using a scenario made before a plug-in added keys.
+class Scenario final : public ScenarioReader {
  public:
   /// Every key at its default: the built-in `paper` scenario.
   static Scenario defaults();
@@ -107,15 +76,13 @@ class Scenario {
   /// Sets `key` from its text; `where` prefixes any error ("--seed", "--vary controller", ...).
   void set(const std::string& key, const std::string& value, const std::string& where);
 
-  bool getBool(const std::string& key) const;
-  long long getInt(const std::string& key) const;
-  double getDouble(const std::string& key) const;
+  bool getBool(const std::string& key) const override;
+  long long getInt(const std::string& key) const override;
+  double getDouble(const std::string& key) const override;
   /// The value of a kString, kPath or kEnum key.
-  std::string getString(const std::string& key) const;
-  /// The value of a `_deg` key in rad, or of a `_degps` key in rad/s.
-  double getRadians(const std::string& key) const;
+  std::string getString(const std::string& key) const override;
   /// The canonical text of any key's value, as toYaml() writes it (strings unquoted).
-  std::string text(const std::string& key) const;
+  std::string text(const std::string& key) const override;
 
   /// The fully resolved scenario: every key, nested at the dots, in registry order, each with its
   /// doc as a comment, under a header comment naming `fieldtrack_version` (one comment line per
@@ -132,7 +99,8 @@ class Scenario {
  private:
   using Value = std::variant<bool, long long, double, std::string>;
 
-  explicit Scenario(std::vector<Value> values) : values_(std::move(values)) {}
+  Scenario(std::vector<Value> values, std::uint64_t generation)
+      : values_(std::move(values)), generation_(generation) {}
   const Value& valueOf(const std::string& key, const char* getter,
                        std::initializer_list<KeyType> types) const;
   void applyPresetAt(const std::string& name, const std::string& where);
@@ -142,6 +110,7 @@ class Scenario {
                    const std::string& base_dir);
 
   std::vector<Value> values_;  ///< one per registry key, in registry order
+  std::uint64_t generation_;   ///< of the registry the values belong to
 };
 
 }  // namespace ft

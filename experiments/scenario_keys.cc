@@ -1,71 +1,35 @@
-// The registry of scenario keys and the presets: the one table where every key's name, type,
-// unit, default, range and documentation live (DESIGN.md section 8). Adding a key is one line
-// below; its consumer then reads it with Scenario::get*(). Degrees only in keys whose names end in
-// _deg (unit "deg") or _degps (unit "deg/s").
+// The scenario's key table: the keys of the loop itself (below), then the keys every registered
+// component declares beside its code (plants, estimators, controllers, references, soils), and
+// the presets. Adding a loop key is one line below; a component's keys are added where the
+// component is. Degrees only in keys whose names end in _deg (unit "deg") or _degps (unit
+// "deg/s").
 
+#include <algorithm>
+#include <map>
+
+#include "controller/controller_registry.h"
+#include "controller/reference_registry.h"
+#include "estimator/estimator_registry.h"
 #include "experiments/scenario.h"
-
-#include <limits>
+#include "terrain/soil.h"
+#include "vehicle/plant_registry.h"
 
 namespace ft {
 namespace {
 
-struct Range {
-  double min, max;
-  bool min_open = false, max_open = false;
-};
+using namespace keys;
 
-/// [a, b]
-Range closed(double a, double b) { return {a, b}; }
-/// (a, b]
-Range aboveUpTo(double a, double b) { return {a, b, true, false}; }
-/// [a, +inf)
-Range atLeast(double a) { return {a, std::numeric_limits<double>::infinity()}; }
-
-KeySpec make(std::string name, KeyType type, std::string unit, std::string default_value, Range r,
-             std::string doc) {
-  return {
-      std::move(name), type, std::move(unit), std::move(default_value), r.min, r.max, r.min_open,
-      r.max_open,      {},   std::move(doc)};
-}
-
-KeySpec real(std::string name, std::string unit, double default_value, Range r, std::string doc) {
-  return make(std::move(name), KeyType::kDouble, std::move(unit), formatDoubleExact(default_value),
-              r, std::move(doc));
-}
-
-KeySpec integer(std::string name, long long default_value, Range r, std::string doc) {
-  return make(std::move(name), KeyType::kInt, "", std::to_string(default_value), r, std::move(doc));
-}
-
-KeySpec flag(std::string name, bool default_value, std::string doc) {
-  return make(std::move(name), KeyType::kBool, "", default_value ? "true" : "false", {0, 0},
-              std::move(doc));
-}
-
-KeySpec path(std::string name, std::string doc) {
-  return make(std::move(name), KeyType::kPath, "", "", {0, 0}, std::move(doc));
-}
-
-KeySpec choice(std::string name, std::vector<std::string> choices, std::string default_value,
-               std::string doc) {
-  KeySpec k =
-      make(std::move(name), KeyType::kEnum, "", std::move(default_value), {0, 0}, std::move(doc));
-  k.choices = std::move(choices);
-  return k;
-}
-
-}  // namespace
-
-const std::vector<KeySpec>& scenarioKeys() {
+/// The keys of the loop and of what every component shares: the choices of components, timing,
+/// the start, the vehicle's geometry, the actuator bounds and the sensors.
+std::vector<KeySpec> loopKeys() {
   // clang-format off
-  static const std::vector<KeySpec> keys = {
-    choice("plant", {"kinematic", "bullet"}, "bullet", "simulated tractor: the kinematic slip model of Eq. 1, or the Bullet tractor with tire-soil forces"),
-    choice("estimator", {"truth", "mhe", "ekf"}, "mhe", "state and slip estimator: ground truth passed through, the MHE of Sec. 3, or the EKF baseline"),
-    choice("controller", {"nmpc", "pure_pursuit", "stanley"}, "nmpc", "path-tracking controller: the NMPC of Sec. 4, or the pure-pursuit or Stanley baseline"),
+  return {
+    choice("plant", plantRegistry().names(), "bullet", "simulated tractor: the kinematic slip model of Eq. 1, or the Bullet tractor with tire-soil forces"),
+    choice("estimator", estimatorRegistry().names(), "mhe", "state and slip estimator: ground truth passed through, the MHE of Sec. 3, or the EKF baseline"),
+    choice("controller", controllerRegistry().names(), "nmpc", "path-tracking controller: the NMPC of Sec. 4, the pure-pursuit or Stanley baseline, or the LQR"),
     integer("seed", 1, atLeast(0), "run seed; every random stream (sensor noise, terrain) is derived from it"),
     real("duration_s", "s", 0.0, closed(0, 3600), "simulated time; 0 = the reference's duration"),
-    choice("soil", {"dry", "wet", "mud", "hard"}, "wet", "soil of the field: dry grass, wet grass (the paper's), mud, or the hard test surface"),
+    choice("soil", soilRegistry().names(), "wet", "soil of the field: dry grass, wet grass (the paper's), mud, or the hard test surface"),
 
     real("physics.rate_hz", "Hz", 1000.0, closed(100, 10000), "rate of the physics ticks: terrain contact, tire-soil forces, rigid-body step"),
     real("actuation.period_s", "s", 0.005, aboveUpTo(0, 0.2), "period at which the latest command reaches the speed and steering actuators (the paper's 5 ms)"),
@@ -73,71 +37,18 @@ const std::vector<KeySpec>& scenarioKeys() {
     choice("latency.mode", {"next_tick", "measured"}, "next_tick", "when a command takes effect: at the next actuation tick, or after the measured feedback time"),
     real("scoring.start_s", "s", 15.0, closed(0, 3600), "start of the scoring window of every metric; the approach before it is reported apart"),
 
-    path("reference.file", "CSV reference with columns x,y[,t] in m, m, s; empty = the paper's field pattern"),
-    real("reference.speed_mps", "m/s", 1.5, aboveUpTo(0, 10), "speed along the reference: the time base of the pattern and of a file without a t column"),
-    integer("reference.strips", 4, closed(1, 50), "number of strips of the field pattern"),
-    real("reference.strip_length_m", "m", 45.0, closed(1, 1000), "length of each strip"),
-    real("reference.strip_spacing_m", "m", 10.0, closed(1, 100), "distance between neighbouring strips"),
-    real("reference.turn_radius_m", "m", 5.0, closed(2, 100), "radius of the headland U-turns"),
-    real("reference.curve_amplitude_m", "m", 1.0, closed(0, 10), "amplitude of the gentle lateral sine along each strip"),
-    real("reference.transition_length_m", "m", 3.0, closed(0, 50), "length of the curvature transitions into and out of each turn"),
-    real("reference.strip_min_radius_m", "m", 15.0, closed(1, 1e6), "a file reference is labelled strip where its curvature radius exceeds this, headland elsewhere"),
+    choice("reference.kind", referenceRegistry().names(), "pattern", "the reference to track: the paper's field pattern, or a CSV file (reference.file)"),
 
     real("start.lateral_offset_m", "m", 2.0, closed(-50, 50), "initial offset of the tractor from the reference's first point, positive to the left"),
     real("start.heading_error_deg", "deg", 20.0, closed(-180, 180), "initial heading error to the reference's direction, positive counter-clockwise"),
 
     real("vehicle.wheelbase_m", "m", 1.4, closed(0.5, 5), "wheelbase l of Eq. 1 (the paper's New Holland TZ25DA)"),
-    flag("vehicle.four_wheel_drive", false, "Bullet tractor: four-wheel drive with a 3 % front lead instead of rear-wheel drive"),
-    real("vehicle.mass_kg", "kg", 850.0, closed(200, 5000), "Bullet tractor: operating mass with the operator (TZ25DA class)"),
 
-    real("terrain.bump_rms_m", "m", 0.03, closed(0, 0.5), "RMS height of the field's bumps"),
-    real("terrain.wavelength_min_m", "m", 0.5, closed(0.2, 50), "shortest wavelength of the bumps"),
-    real("terrain.wavelength_max_m", "m", 5.0, closed(0.2, 100), "longest wavelength of the bumps"),
-    real("terrain.slope", "", 0.0, closed(-0.5, 0.5), "uniform slope dz/dx of the field"),
-    real("terrain.side_slope", "", 0.0, closed(-0.5, 0.5), "uniform slope dz/dy of the field"),
-    real("terrain.patch_fraction", "", 0.0, closed(0, 0.9), "share of the field covered by patches of terrain.patch_soil"),
-    choice("terrain.patch_soil", {"dry", "wet", "mud", "hard"}, "mud", "soil of the patches"),
-
-    flag("implement.enabled", true, "Bullet tractor: the weeding implement's draft on the drawbar"),
-    real("implement.draft_n", "N", 350.0, closed(0, 5000), "implement draft on wet grass at 1.5 m/s (scaled by soil and speed)"),
-
-    real("steering.gain", "", 0.95, closed(0.5, 1.5), "Bullet tractor: realized / commanded steering rate of the servo (gain error)"),
-    real("steering.lag_s", "s", 0.08, closed(0.001, 1), "Bullet tractor: first-order lag of the steering servo"),
-    real("steering.stop_deg", "deg", 40.0, closed(35, 60), "Bullet tractor: mechanical steering stop, beyond the controller's bound"),
-
-    real("kinematic.kappa", "", 1.0, closed(0.05, 1.5), "true longitudinal slip factor κ of the kinematic plant (1 = no slip)"),
-    real("kinematic.mu", "", 1.0, closed(0.05, 1.5), "true steering slip factor μ of the kinematic plant (1 = no slip)"),
-
-    integer("nmpc.horizon", 15, closed(2, 60), "prediction horizon N, in sample periods (Sec. 4.1)"),
-    real("nmpc.weight_x", "1/m^2", 1.0, closed(0, 1e6), "stage weight on the x position error (D of Eq. 5)"),
-    real("nmpc.weight_y", "1/m^2", 1.0, closed(0, 1e6), "stage weight on the y position error (D of Eq. 5)"),
-    real("nmpc.weight_u1", "s^2/m^2", 5.0, closed(0, 1e6), "stage weight on the wheel speed's deviation from the MHE's estimate"),
-    real("nmpc.weight_u2", "s^2/rad^2", 5.0, closed(0, 1e6), "stage weight on the steering rate"),
-    real("nmpc.terminal_weight_x", "1/m^2", 10.0, closed(0, 1e6), "terminal weight on the x position error (E of Eq. 5)"),
-    real("nmpc.terminal_weight_y", "1/m^2", 10.0, closed(0, 1e6), "terminal weight on the y position error (E of Eq. 5)"),
-    real("nmpc.steer_rate_max_degps", "deg/s", 35.0, closed(1, 180), "bound on the steering rate |u2|"),
-    real("nmpc.steer_angle_max_deg", "deg", 35.0, closed(1, 89), "soft bound on the steering angle |δ|"),
-    real("nmpc.speed_min_mps", "m/s", 0.0, closed(-5, 10), "lower bound on the wheel speed u1"),
-    real("nmpc.speed_max_mps", "m/s", 2.0, closed(0, 10), "upper bound on the wheel speed u1 (NMPC and the baselines): above it soft soil digs the wheels in rather than pulls"),
-    real("nmpc.soft_penalty", "1/rad", 1000.0, closed(0, 1e9), "exact-penalty weight on the steering-angle slack"),
-    real("nmpc.levenberg_marquardt", "", 0.0, closed(0, 1e6), "Levenberg-Marquardt term added to the Gauss-Newton Hessian's diagonal"),
-    integer("nmpc.integrator_steps", 1, closed(1, 100), "RK4 steps per sample interval"),
-    flag("nmpc.fixed_params", false, "NMPC and MHE with κ = μ = 1 fixed: the no-adaptation ablation"),
-    integer("nmpc.max_qp_iterations", 100, closed(1, 10000), "iteration limit of the QP solver in one sample"),
-
-    integer("mhe.horizon", 15, closed(2, 60), "MHE window M in sample intervals (16 nodes, 3 s at the paper's Ts)"),
-    real("mhe.param_min", "", 0.2, closed(0.01, 0.99), "lower bound p_min of κ and μ in the MHE; below it the tractor is stuck or a sensor failed, not slipping"),
-    real("mhe.param_max", "", 1.0, closed(1, 3), "upper bound of κ and μ in the MHE; 1 is the paper's geometric bound (no slip)"),
-    real("mhe.param_damping", "", -1.0, closed(-1, 1e9), "Levenberg-Marquardt damping on the MHE's κ, μ steps, a random walk of 1/sqrt(damping) per sample; -1 = by plant: 100 on the kinematic plant (the MHE's own model), 1e5 on the Bullet tractor"),
-    real("mhe.mu_heuristic_factor", "", 10.0, closed(1, 1000), "factor on μ's arrival weight when fewer than two steering readings exceed 10 deg (Sec. 6)"),
-    integer("mhe.max_qp_iterations", 50, closed(1, 10000), "iteration limit of the MHE's QP solver in one sample"),
-
-    real("tracker.steer_gain_1ps", "1/s", 5.0, closed(0.1, 100), "pure pursuit and Stanley: gain of the steering-rate loop on the steering-angle error"),
-    real("tracker.progress_gain_1ps", "1/s", 0.5, closed(0, 10), "pure pursuit and Stanley: gain of the wheel speed on the along-track lag behind the time-based reference"),
-    real("tracker.lookahead_m", "m", 1.5, closed(0.1, 20), "pure pursuit: lookahead distance at standstill"),
-    real("tracker.lookahead_gain_s", "s", 0.5, closed(0, 10), "pure pursuit: lookahead growth with speed"),
-    real("tracker.stanley_gain", "1/s", 1.5, closed(0, 50), "Stanley: gain on the front axle's cross-track error"),
-    real("tracker.stanley_soft_mps", "m/s", 0.5, closed(0.01, 10), "Stanley: softening speed of the cross-track term"),
+    real("nmpc.steer_rate_max_degps", "deg/s", 35.0, closed(1, 180), "bound on the steering rate |u2| (every controller)"),
+    real("nmpc.steer_angle_max_deg", "deg", 35.0, closed(1, 89), "soft bound on the steering angle |δ| (every controller)"),
+    real("nmpc.speed_max_mps", "m/s", 2.0, closed(0, 10), "upper bound on the wheel speed u1 (every controller): above it soft soil digs the wheels in rather than pulls"),
+    integer("nmpc.integrator_steps", 1, closed(1, 100), "RK4 steps per sample interval (the NMPC's, the MHE's and the EKF's model)"),
+    flag("nmpc.fixed_params", false, "every estimator and controller with κ = μ = 1 fixed: the no-adaptation ablation"),
 
     flag("sensors.noise", true, "false = noise-free sensors"),
     real("sensors.gps.sigma_m", "m", 0.03, closed(0, 10), "GPS error standard deviation on each axis (the paper's RTK fix)"),
@@ -171,7 +82,102 @@ const std::vector<KeySpec>& scenarioKeys() {
     real("sensors.steer_rate.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the steering-rate sensor stays stuck"),
   };
   // clang-format on
-  return keys;
+}
+
+bool sameSpec(const KeySpec& a, const KeySpec& b) {
+  return a.name == b.name && a.type == b.type && a.unit == b.unit &&
+         a.default_value == b.default_value && a.min == b.min && a.max == b.max &&
+         a.min_open == b.min_open && a.max_open == b.max_open && a.choices == b.choices &&
+         a.doc == b.doc;
+}
+
+/// Appends a component's keys; a key declared twice must be declared the same way.
+void collect(std::vector<KeySpec>& out, std::map<std::string, std::string>& owner,
+             const std::string& who, const std::vector<KeySpec>& keys) {
+  for (const KeySpec& k : keys) {
+    const auto it = std::find_if(out.begin(), out.end(),
+                                 [&](const KeySpec& o) { return o.name == k.name; });
+    if (it == out.end()) {
+      out.push_back(k);
+      owner[k.name] = who;
+    } else if (!sameSpec(*it, k)) {
+      throw std::logic_error("scenario keys: '" + k.name + "' is declared by " + owner[k.name] +
+                             " and differently by " + who);
+    }
+  }
+}
+
+template <class Registry>
+void collectAll(std::vector<KeySpec>& out, std::map<std::string, std::string>& owner,
+                const Registry& registry) {
+  for (const auto& c : registry.entries()) {
+    collect(out, owner, registry.kind() + " '" + c.name + "' (" + c.origin + ")", c.keys);
+  }
+}
+
+/// The keys in sections: a section's keys follow one another, at every level, in the order the
+/// section first appears, so the nested YAML writes each section once.
+std::vector<KeySpec> grouped(std::vector<KeySpec> keys) {
+  std::map<std::string, std::size_t> first;  // section or key -> order of first appearance
+  std::vector<std::vector<std::size_t>> rank(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string& n = keys[i].name;
+    for (std::size_t dot = n.find('.'); ; dot = n.find('.', dot + 1)) {
+      const std::string prefix = dot == std::string::npos ? n : n.substr(0, dot);
+      first.emplace(prefix, first.size());
+      rank[i].push_back(first[prefix]);
+      if (dot == std::string::npos) break;
+    }
+  }
+  std::vector<std::size_t> order(keys.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return rank[a] < rank[b]; });
+  std::vector<KeySpec> out;
+  out.reserve(keys.size());
+  for (std::size_t i : order) out.push_back(std::move(keys[i]));
+  return out;
+}
+
+}  // namespace
+
+std::vector<KeySpec> buildScenarioKeys() {
+  std::vector<KeySpec> keys;
+  std::map<std::string, std::string> owner;
+  collect(keys, owner, "the loop", loopKeys());
+  collectAll(keys, owner, plantRegistry());
+  collectAll(keys, owner, estimatorRegistry());
+  collectAll(keys, owner, controllerRegistry());
+  collectAll(keys, owner, referenceRegistry());
+  collectAll(keys, owner, soilRegistry());
+  return grouped(std::move(keys));
+}
+
+namespace {
+
+template <class Registry>
+void listKind(std::string& out, const Registry& registry, const std::string& selected_by) {
+  out += registry.kind() + "s (" + selected_by + "):\n";
+  for (const auto& c : registry.entries()) {
+    out += "  " + c.name + std::string(c.name.size() < 14 ? 14 - c.name.size() : 1, ' ') +
+           c.description + (c.origin == "built-in" ? "" : " [" + c.origin + "]") + "\n";
+    if (c.keys.empty()) continue;
+    std::string names;
+    for (const KeySpec& k : c.keys) names += (names.empty() ? "" : ", ") + k.name;
+    out += std::string(16, ' ') + "keys: " + names + "\n";
+  }
+}
+
+}  // namespace
+
+std::string componentsTable() {
+  std::string out;
+  listKind(out, plantRegistry(), "--set plant=NAME");
+  listKind(out, estimatorRegistry(), "--set estimator=NAME");
+  listKind(out, controllerRegistry(), "--set controller=NAME");
+  listKind(out, referenceRegistry(), "--set reference.kind=NAME");
+  listKind(out, soilRegistry(), "--set soil=NAME or terrain.patch_soil=NAME");
+  return out;
 }
 
 const std::vector<Preset>& scenarioPresets() {

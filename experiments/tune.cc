@@ -4,22 +4,23 @@
 #include <cmath>
 #include <cstdio>
 
+#include "controller/controller_registry.h"
 #include "experiments/run.h"
 
 namespace ft {
 
 std::vector<std::string> tunedKeys(const std::string& controller) {
-  std::vector<std::string> keys = {"tracker.steer_gain_1ps", "tracker.progress_gain_1ps"};
-  if (controller == "pure_pursuit") {
-    keys.push_back("tracker.lookahead_m");
-    keys.push_back("tracker.lookahead_gain_s");
-  } else if (controller == "stanley") {
-    keys.push_back("tracker.stanley_gain");
-    keys.push_back("tracker.stanley_soft_mps");
-  } else {
-    throw ScenarioError("tune", "controller", "only pure_pursuit and stanley have gains to tune");
+  const ControllerComponent& c = controllerRegistry().get(controller, "controller");
+  if (c.tunable_keys.empty()) {
+    std::string tunable;
+    for (const ControllerComponent& e : controllerRegistry().entries()) {
+      if (!e.tunable_keys.empty()) tunable += (tunable.empty() ? "" : ", ") + e.name;
+    }
+    throw ScenarioError("tune", "controller",
+                        "controller '" + controller + "' registers no gains to tune; these do: " +
+                            tunable);
   }
-  return keys;
+  return c.tunable_keys;
 }
 
 double tuneObjective(const Scenario& sc, int seeds) {

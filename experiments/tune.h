@@ -22,7 +22,7 @@ struct TuneResult {
   std::vector<std::string> log;  ///< one line per accepted move
 };
 
-/// The gains tuned for `controller` (pure_pursuit or stanley).
+/// The gains tuned for `controller`: the tunable keys it registers (ScenarioError if none).
 std::vector<std::string> tunedKeys(const std::string& controller);
 
 /// Objective of a scenario over `seeds` seeds starting at the scenario's seed.

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "controller/reference_registry.h"
+#include "experiments/components.h"
 #include "experiments/run.h"
 #include "experiments/scenario.h"
 #include "render/csv_table.h"
@@ -44,7 +46,7 @@ VideoStats writeRunVideo(const std::string& run_dir, VideoOptions options) {
   }
   Scenario sc = Scenario::defaults();
   sc.mergeYamlFile(scenario_file.string());
-  const Terrain terrain(terrainOptionsFrom(sc, referenceFrom(sc)));
+  const Terrain terrain(fieldTerrainOptions(sc, referenceFrom(sc)));
   const RunTrack track = RunTrack::fromSamples(CsvTable::read(samples_file.string()));
   options.tractor.wheelbase_m = sc.getDouble("vehicle.wheelbase_m");
   options.tractor.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");

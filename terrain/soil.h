@@ -4,9 +4,12 @@
 // the terramechanics and agricultural-machinery literature (sources in soil.cc). SI units.
 
 #include <array>
+#include <functional>
 #include <cstdint>
 #include <optional>
 #include <string_view>
+
+#include "engine/component_registry.h"
 
 namespace ft {
 
@@ -37,5 +40,16 @@ SoilParams soilPreset(SoilType t);
 /// Parameters of every soil type, indexed by SoilType; the presets unless a scenario overrides.
 using SoilTable = std::array<SoilParams, kSoilTypes>;
 SoilTable defaultSoilTable();
+
+/// The registry of soils: each soil's parameters are scenario keys soils.<name>.<parameter>,
+/// defaulting to its preset, so a user models their own field without recompiling. The registry
+/// holds the built-in soil types in SoilType order; the terrain's soil map stores that index.
+using SoilFactory = std::function<SoilParams(const ScenarioReader&)>;
+using SoilComponent = Component<SoilFactory>;
+using SoilRegistry = ComponentRegistry<SoilFactory>;
+SoilRegistry& soilRegistry();
+
+/// Every soil's parameters from its keys (soils.*), indexed by SoilType.
+SoilTable soilTableFrom(const ScenarioReader& sc);
 
 }  // namespace ft

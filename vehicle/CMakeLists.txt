@@ -4,6 +4,7 @@ add_library(ft_vehicle
   actuators.cc
   bullet_tractor.cc
   gps_sensor.cc
+  plant_registry.cc
   tire_soil.cc
   wheel.cc
 )

@@ -31,7 +31,7 @@ class LoggingPlant : public Plant {
 class NullEstimator : public Estimator {
  public:
   std::string name() const override { return "null"; }
-  Estimate estimate(const Measurement&, const Truth&) override { return Estimate{}; }
+  Estimate estimate(const Measurement&) override { return Estimate{}; }
   void prepare(const Command&) override {}
 };
 

@@ -45,7 +45,7 @@ std::vector<SampleResult> drive(Estimator& estimator, const KinematicPlantOption
     SampleResult r;
     r.y = plant.sample();
     r.truth = plant.truth();
-    r.estimate = estimator.estimate(r.y, r.truth);
+    r.estimate = estimator.estimate(r.y);
     r.health = estimator.health();
     const Command cmd = patternCommand(pattern, k * kTs, u1_mps);
     estimator.prepare(cmd);

@@ -45,7 +45,6 @@ void run(benchmark::State& state, Phase phase) {
   using Clock = std::chrono::steady_clock;
   const Recorded& rec = recording();
   const KinematicModel model;
-  const Truth truth;
   constexpr int kWarmup = 20;  // the window is full after the start-up
   std::unique_ptr<MheEstimator> est;
   std::size_t k = rec.y.size();
@@ -56,13 +55,13 @@ void run(benchmark::State& state, Phase phase) {
       state.PauseTiming();
       est = std::make_unique<MheEstimator>(model, MheOptions{}, false);
       for (k = 0; k < kWarmup; ++k) {
-        est->estimate(rec.y[k], truth);
+        est->estimate(rec.y[k]);
         est->prepare(rec.cmd[k]);
       }
       state.ResumeTiming();
     }
     const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(est->estimate(rec.y[k], truth));
+    benchmark::DoNotOptimize(est->estimate(rec.y[k]));
     const auto t1 = Clock::now();
     est->prepare(rec.cmd[k]);
     const auto t2 = Clock::now();

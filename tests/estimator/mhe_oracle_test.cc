@@ -233,7 +233,7 @@ void checkRecordedWindow(double kappa, double mu, int sample, bool damped,
   for (int k = 0; k <= sample; ++k) {
     const Measurement y = p.sample();
     if (k == sample) shifted = est.mhe();  // the prepared, shifted guess
-    est.estimate(y, p.truth());
+    est.estimate(y);
     if (k == sample) break;
     const Command cmd = test::patternCommand(test::weave, k * kTs, 1.5);
     est.prepare(cmd);

@@ -109,10 +109,9 @@ long worstAllocations(E& est, int samples, int from) {
   long worst = 0;
   for (int k = 0; k < samples; ++k) {
     const Measurement y = p.sample();
-    const Truth t = p.truth();
     const Command cmd = test::patternCommand(test::weave, k * kTs, 1.5);
     test::AllocationCounter counter;
-    est.estimate(y, t);
+    est.estimate(y);
     est.prepare(cmd);
     const long n = counter.stop();
     if (k >= from) worst = std::max(worst, n);
@@ -149,7 +148,7 @@ TEST(Mhe, AnInvalidFixHasZeroWeightWhateverItsValue) {
   plant.mu = 0.8;
   KinematicPlant p(plant, StateVec(0, 0, 0.3, 0), 11);
   for (int k = 0; k < 30; ++k) {
-    est.estimate(p.sample(), p.truth());
+    est.estimate(p.sample());
     const Command cmd = test::patternCommand(test::weave, k * kTs, 1.5);
     est.prepare(cmd);
     p.actuate(cmd);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "experiments/run.h"
+#include "experiments/run_directory.h"
 
 namespace ft {
 namespace {

@@ -135,7 +135,8 @@ TEST(Scenario, ToYamlHeaderNamesTheVersionOnEveryLine) {
 
 TEST(Scenario, ToYamlNestsEveryKeyWithItsDoc) {
   const std::string yaml = Scenario::defaults().toYaml("test");
-  EXPECT_NE(yaml.find("\nnmpc:\n  horizon: 15"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("\nnmpc:\n  steer_rate_max_degps: 35"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("\n  horizon: 15"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("\nsensors:\n  noise: true"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("\n  gps:\n    sigma_m: 0.03"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("\n  file: \"\""), std::string::npos) << yaml;
@@ -294,7 +295,7 @@ TEST_F(ScenarioFiles, EnumValueOutsideTheChoicesListsThem) {
   EXPECT_EQ(yamlError("soil: sand\n"),
             scenarioPath() + ":1:7: key 'soil' expects one of dry|wet|mud|hard, found 'sand'");
   EXPECT_EQ(errorOf([] { Scenario::defaults().set("controller=pure-pursuit"); }),
-            "--set: key 'controller' expects one of nmpc|pure_pursuit|stanley, found "
+            "--set: key 'controller' expects one of nmpc|pure_pursuit|stanley|lqr, found "
             "'pure-pursuit'; did you mean 'pure_pursuit'?");
 }
 
@@ -360,7 +361,7 @@ TEST_F(ScenarioFiles, SequenceOrMapWhereAScalarIsExpectedNamesTheKey) {
   EXPECT_EQ(yamlError("seed:\n"),
             scenarioPath() + ":1:1: key 'seed' expects an integer, found nothing");
   EXPECT_EQ(yamlError("nmpc: 5\n"), scenarioPath() +
-                                        ":1:7: 'nmpc' is a section of keys (e.g. 'nmpc.horizon'), "
+                                        ":1:7: 'nmpc' is a section of keys (e.g. 'nmpc.steer_rate_max_degps'), "
                                         "not a key; found '5'");
   EXPECT_EQ(yamlError("preset: [dry]\n"),
             scenarioPath() + ":1:9: 'preset' expects a preset name, found a sequence");

@@ -76,7 +76,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadSpec{"kinematic.kappa=normal(0.8,0)", "s > 0"},
                       BadSpec{"kinematic.kappa=gauss(0.8,0.1)", "unknown distribution 'gauss'"},
                       BadSpec{"controller=uniform(0,1)", "not a real-valued key"},
-                      BadSpec{"controller=nmpc,lqr", "lqr"},
+                      BadSpec{"controller=nmpc,lqg", "lqg"},
                       BadSpec{"nmpc.horizon=10,100", "[2, 60]"},
                       BadSpec{"controller=nmpc,nmpc", "listed twice"},
                       BadSpec{"controller=nmpc,,stanley", "empty value"},
