@@ -56,6 +56,9 @@ add_custom_target(ft_version
                   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/fieldtrack/version.h
                   VERBATIM)
 
+include(GNUInstallDirs)
+set(FIELDTRACK_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/fieldtrack)
+
 add_subdirectory(engine)
 add_subdirectory(terrain)
 add_subdirectory(vehicle)
@@ -63,6 +66,8 @@ add_subdirectory(estimator)
 add_subdirectory(controller)
 add_subdirectory(render)
 add_subdirectory(experiments)
+
+include(cmake/install.cmake)
 
 if(FIELDTRACK_BUILD_TESTS)
   enable_testing()

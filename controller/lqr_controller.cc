@@ -70,13 +70,13 @@ Command LqrController::feedback(const Estimate& e, double t_s) {
   const Eigen::Vector3d xi(here.lateral_m, wrap(e.x(Ix::beta) - here.point.heading_rad),
                            e.x(Ix::delta) - delta_ff);
 
+  // The rate bound, and no further than the angle bound within one sample period.
+  const double delta = e.x(Ix::delta), T = o_.sample_period_s;
+  const double up = std::clamp((o_.steer_angle_max_rad - delta) / T, 0.0, o_.steer_rate_max_radps);
+  const double down =
+      std::clamp((-o_.steer_angle_max_rad - delta) / T, -o_.steer_rate_max_radps, 0.0);
   Command c;
-  c.u2_radps = std::clamp(-d.K.dot(xi), -o_.steer_rate_max_radps, o_.steer_rate_max_radps);
-  const double delta = e.x(Ix::delta);
-  if ((delta >= o_.steer_angle_max_rad && c.u2_radps > 0.0) ||
-      (delta <= -o_.steer_angle_max_rad && c.u2_radps < 0.0)) {
-    c.u2_radps = 0.0;
-  }
+  c.u2_radps = std::clamp(-d.K.dot(xi), down, up);
   c.u1_mps = std::clamp((target.speed_mps + o_.progress_gain_1ps * (target.s_m - here.s_m)) / kappa,
                         0.0, o_.speed_max_mps);
   if (!std::isfinite(c.u1_mps) || !std::isfinite(c.u2_radps)) c = Command{0.0, 0.0, true};

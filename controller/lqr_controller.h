@@ -17,7 +17,7 @@
 // The gain K minimizes sum(xi' Q xi + r u2^2), Q = diag(q_e, q_psi, q_delta), from the discrete
 // algebraic Riccati equation, iterated to convergence at every sample from the last solution (the
 // speed and mu change slowly, so a few iterations suffice once warm).
-//   u2 = clamp(-K xi, +-u2_max), and 0 where it would push delta beyond +-delta_max.
+//   u2 = -K xi, clamped to +-u2_max and to what keeps delta within +-delta_max over one period.
 // Longitudinal law as the baselines': u1 = (v_ref(t) + k_s (s_ref(t) - s)) / kappa_hat.
 
 #include <Eigen/Core>

@@ -7,7 +7,8 @@
 #                   [--sbatch "OPTIONS"] -- BATCH_ARGS...
 #
 # BATCH_ARGS are those of `fieldtrack batch` (a scenario or --preset, --runs, --vary, --set,
-# --seed, --out DIR) without --shard and --jobs, which each task sets: --jobs is the task's CPUs.
+# --seed, --plugin FILE, --out DIR) without --shard and --jobs, which each task sets: --jobs is the
+# task's CPUs.
 # Logs go to DIR/slurm/. Prints the two job ids (with --parsable: "ARRAY_ID MERGE_ID").
 set -euo pipefail
 
@@ -57,6 +58,11 @@ for ((i = 0; i < ${#args[@]}; ++i)); do
       mkdir -p "${args[i + 1]}"
       args[i + 1]=$(cd "${args[i + 1]}" && pwd)
       out=${args[i + 1]} ;;
+    --plugin)
+      # Made absolute too; the plug-in must be readable where the tasks run.
+      [ $((i + 1)) -lt ${#args[@]} ] || usage
+      [ -f "${args[i + 1]}" ] || { echo "submit_batch.sh: no plug-in file '${args[i + 1]}'" >&2; exit 2; }
+      args[i + 1]=$(cd "$(dirname "${args[i + 1]}")" && pwd)/$(basename "${args[i + 1]}") ;;
   esac
 done
 [ -n "$out" ] || { echo "submit_batch.sh: the batch arguments need --out DIR" >&2; exit 2; }

@@ -24,3 +24,22 @@ ft_add_test(closed_loop_mhe_test SOURCES closed_loop_mhe_test.cc LIBS ft_experim
 ft_add_test(closed_loop_bullet_test SOURCES closed_loop_bullet_test.cc LIBS ft_experiments
             LABELS accuracy)
 ft_add_test(loop_allocation_test SOURCES loop_allocation_test.cc LIBS ft_experiments)
+
+# Run-time plug-ins (experiments/plugin.h): one that loads, one built against another version, one
+# that is no plug-in.
+add_library(test_hold_plugin MODULE plugins/hold_plugin.cc)
+target_link_libraries(test_hold_plugin PRIVATE ft_plugin)
+add_library(test_old_plugin MODULE plugins/hold_plugin.cc)
+target_link_libraries(test_old_plugin PRIVATE ft_plugin)
+target_compile_definitions(test_old_plugin PRIVATE FIELDTRACK_PLUGIN_BUILT_AGAINST="0.0.1-test")
+add_library(test_not_a_plugin MODULE plugins/not_a_plugin.cc)
+ft_add_test(plugin_test SOURCES plugin_test.cc LIBS ft_experiments nlohmann_json::nlohmann_json)
+target_compile_definitions(plugin_test PRIVATE
+  FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>"
+  HOLD_PLUGIN="$<TARGET_FILE:test_hold_plugin>"
+  OLD_PLUGIN="$<TARGET_FILE:test_old_plugin>"
+  NOT_A_PLUGIN="$<TARGET_FILE:test_not_a_plugin>")
+# The test loads the plug-in into itself too, so it exports the symbols a plug-in uses.
+set_target_properties(plugin_test PROPERTIES ENABLE_EXPORTS ON)
+add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_not_a_plugin)
+ft_add_test(registry_test SOURCES registry_test.cc LIBS ft_experiments)
