@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/angles.h"
+
 namespace ft {
-namespace {
-double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
-}  // namespace
 
 PathTracker::PathTracker(const PathTrackerOptions& options, const Reference& reference,
                          bool fixed_params)
@@ -34,13 +33,13 @@ Command PathTracker::feedback(const Estimate& e, double t_s) {
     const double Ld = o_.lookahead_m + o_.lookahead_gain_s * std::max(v, v_ref);
     const ReferencePoint goal = reference_.atS(here.s_m + Ld);
     const Eigen::Vector2d d(goal.x_m - p.x(), goal.y_m - p.y());
-    const double alpha = wrap(std::atan2(d.y(), d.x()) - beta);
+    const double alpha = wrapPi(std::atan2(d.y(), d.x()) - beta);
     const double curvature = 2.0 * std::sin(alpha) / std::max(d.norm(), 0.1);
     delta_des = std::atan(l * curvature) / mu;
   } else {
     const Eigen::Vector2d front = p + l * Eigen::Vector2d(std::cos(beta), std::sin(beta));
     const Projection fp = reference_.project(front, here.s_m + l, o_.search_window_m);
-    const double psi_e = wrap(fp.point.heading_rad - beta);
+    const double psi_e = wrapPi(fp.point.heading_rad - beta);
     const double cross = fp.lateral_m;  // + = front axle left of the path: steer right
     delta_des = (psi_e + std::atan2(-o_.stanley_gain * cross, v + o_.stanley_soft_mps)) / mu;
   }

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "engine/angles.h"
+
 namespace ft {
 namespace {
 
@@ -309,8 +311,6 @@ double fittedCurvature(const std::vector<ReferencePoint>& pts, std::size_t i) {
   }
   return sxy / sxx;
 }
-
-double wrapPi(double a) { return std::remainder(a, 2.0 * kPi); }
 
 }  // namespace
 

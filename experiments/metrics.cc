@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/angles.h"
+
 namespace ft {
 
 double quantileSorted(const std::vector<double>& sorted, double q) {
@@ -59,7 +61,7 @@ SignedStats signedStats(const std::vector<double>& values) {
 }
 
 double headingDifference(double a, double b) {
-  double d = std::remainder(a - b, 2.0 * M_PI);
+  double d = wrapPi(a - b);
   if (d <= -M_PI) d += 2.0 * M_PI;
   return d;
 }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/angles.h"
+
 namespace ft {
 namespace {
 
@@ -67,8 +69,7 @@ void RunTrack::finish() {
     if (m != n) throw std::logic_error("run track: channels differ in length");
   }
   for (std::size_t i = 1; i < n; ++i) {
-    heading_rad[i] =
-        heading_rad[i - 1] + std::remainder(heading_rad[i] - heading_rad[i - 1], 2.0 * M_PI);
+    heading_rad[i] = heading_rad[i - 1] + wrapPi(heading_rad[i] - heading_rad[i - 1]);
   }
   travel_m.assign(n, 0.0);
   for (std::size_t i = 1; i < n; ++i) {

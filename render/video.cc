@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/angles.h"
+
 namespace ft {
 namespace {
 
@@ -226,7 +228,7 @@ void VideoFrameRenderer::renderScene(double t_s, double dt_s) {
     camera_ready_ = true;
   } else {
     const double a = options_.camera_lag_s > 0.0 ? -std::expm1(-dt_s / options_.camera_lag_s) : 1.0;
-    camera_yaw_rad_ += a * std::remainder(now_.heading_rad - camera_yaw_rad_, 2.0 * M_PI);
+    camera_yaw_rad_ += a * wrapPi(now_.heading_rad - camera_yaw_rad_);
   }
   camera_focus_W_ = now_.p_W_true;
   const Eigen::Vector2d dir(std::cos(camera_yaw_rad_), std::sin(camera_yaw_rad_));

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/angles.h"
+
 // Counts every allocation of this test binary, so that a test can assert that a call allocates
 // nothing. The replacements are kept out of line: inlined, GCC pairs the standard operator new it
 // assumes with the free() inside and reports a mismatch (-Wmismatched-new-delete).
@@ -553,12 +555,12 @@ TEST(ReferenceProject, FigureEightWindowPicksTheBranchNearTheHint) {
   const Projection first = ref.project(q, s_first + 1.0, 3.0);
   EXPECT_NEAR(first.s_m, s_first, 0.5);
   EXPECT_NEAR(first.distance_m, far_branch, tol);
-  EXPECT_NEAR(std::remainder(first.point.heading_rad - 135.0 * kDeg, 2.0 * kPi), 0.0, 0.05);
+  EXPECT_NEAR(wrapPi(first.point.heading_rad - 135.0 * kDeg), 0.0, 0.05);
 
   const Projection second = ref.project(q, s_second - 1.0, 3.0);
   EXPECT_NEAR(second.s_m, s_second, 0.5);
   EXPECT_NEAR(second.distance_m, near_branch, tol);
-  EXPECT_NEAR(std::remainder(second.point.heading_rad - 45.0 * kDeg, 2.0 * kPi), 0.0, 0.05);
+  EXPECT_NEAR(wrapPi(second.point.heading_rad - 45.0 * kDeg), 0.0, 0.05);
 }
 
 }  // namespace

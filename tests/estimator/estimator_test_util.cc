@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/angles.h"
+
 namespace ft::test {
 
 double weave(double t_s) { return 25.0 * kDeg * std::sin(2.0 * M_PI * t_s / 12.0); }
@@ -56,7 +58,7 @@ std::vector<SampleResult> drive(Estimator& estimator, const KinematicPlantOption
   return out;
 }
 
-double headingError(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }
+double headingError(double a, double b) { return wrapPi(a - b); }
 
 Rmse rmse(const std::vector<SampleResult>& run, double from_s, double min_abs_delta_rad) {
   Rmse r;

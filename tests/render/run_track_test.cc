@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "engine/angles.h"
 #include "tests/render/video_test_support.h"
 
 namespace ft {
@@ -38,7 +39,7 @@ TEST(RunTrack, FollowsTheCircleBetweenSamples) {
 
 TEST(RunTrack, UnwrapsTheHeadingAndCountsTheDistance) {
   RunTrack r = testing::circleTrack(2.0);
-  for (double& h : r.heading_rad) h = std::remainder(h + 3.0, 2.0 * M_PI);  // wraps at ±pi
+  for (double& h : r.heading_rad) h = wrapPi(h + 3.0);  // wraps at ±pi
   r.finish();
   for (std::size_t i = 1; i < r.size(); ++i) {
     EXPECT_LT(std::abs(r.heading_rad[i] - r.heading_rad[i - 1]), 0.1);
