@@ -16,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/file_io.h"
 #include "experiments/batch_plan.h"
 #include "experiments/batch_progress.h"
 #include "experiments/batch_summary.h"
@@ -36,31 +37,6 @@ constexpr int kStderrTailLines = 20;
 /// Single-threaded children: llvmpipe, OpenCV and OpenMP each start a thread per core otherwise.
 const std::vector<std::string> kChildEnvironment = {"LP_NUM_THREADS=1", "OPENCV_FOR_THREADS_NUM=1",
                                                     "OMP_NUM_THREADS=1"};
-
-/// Writes `text` to `path` through a file of its own name, then renames it into place, so a
-/// reader sees the old or the new file, never half of one (also with shards writing at once).
-void writeAtomically(const fs::path& path, const std::string& text) {
-  char host[256] = "host";
-  gethostname(host, sizeof host - 1);
-  const fs::path tmp =
-      path.string() + ".tmp." + host + "." + std::to_string(static_cast<long>(getpid()));
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
-
-Json readJsonFile(const fs::path& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path.string());
-  try {
-    return Json::parse(f);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
-  }
-}
 
 // ---- The manifest ------------------------------------------------------------------------------
 
@@ -131,7 +107,7 @@ void checkOrWriteManifest(const fs::path& dir, const BatchPlan& plan) {
   if (fs::exists(path)) {
     compareManifests(path, readJsonFile(path), wanted);
   } else {
-    writeAtomically(path, wanted.dump(2) + "\n");
+    writeFileAtomically(path, wanted.dump(2) + "\n");
   }
 }
 
@@ -223,7 +199,7 @@ void writeFailure(const fs::path& run_dir, const BatchPlan& plan, int run,
     j["wall_s"] = exit->wall_s;
   }
   j["stderr_tail"] = tail;
-  writeAtomically(run_dir / "failure.json", j.dump(2) + "\n");
+  writeFileAtomically(run_dir / "failure.json", j.dump(2) + "\n");
 }
 
 // ---- Outputs -----------------------------------------------------------------------------------
@@ -248,10 +224,11 @@ std::vector<int> writeOutputs(const fs::path& dir, const BatchPlan& plan) {
     records.push_back(readRunRecord(plan, dir.string(), k));
     if (records.back().status == RunStatus::kMissing) missing.push_back(k);
   }
-  writeAtomically(dir / "batch.csv", batchCsv(plan, records));
-  writeAtomically(dir / "batch_error_samples.csv", errorSamplesCsv(plan, records, dir.string()));
+  writeFileAtomically(dir / "batch.csv", batchCsv(plan, records));
+  writeFileAtomically(dir / "batch_error_samples.csv",
+                      errorSamplesCsv(plan, records, dir.string()));
   const Json summary = batchSummaryJson(plan, records);
-  writeAtomically(dir / "batch_summary.json", summary.dump(2) + "\n");
+  writeFileAtomically(dir / "batch_summary.json", summary.dump(2) + "\n");
   writeBatchFigures(dir.string());
 
   std::printf("batch: %d runs: %d ok, %d failed, %d missing; wrote %s\n", plan.runCount(),
@@ -370,7 +347,7 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
       fs::create_directories(run_dir);
       fs::remove(run_dir / "failure.json");
       try {
-        writeAtomically(run_dir / "scenario.yaml", plan.scenarioOf(k).toYaml(versionString()));
+        writeFileAtomically(run_dir / "scenario.yaml", plan.scenarioOf(k).toYaml(versionString()));
       } catch (const ScenarioError& e) {
         writeFailure(run_dir, plan, k, e.what(), nullptr, "");
         progress.note("run " + std::to_string(k) + " failed: " + e.what());
@@ -444,8 +421,8 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
     marker["last_run"] = range.end - 1;
     marker["fieldtrack_version"] = versionString();
     fs::create_directories(dir / "shards");
-    writeAtomically(dir / "shards" / shardMarkerName(shard_index, shard_count),
-                    marker.dump(2) + "\n");
+    writeFileAtomically(dir / "shards" / shardMarkerName(shard_index, shard_count),
+                        marker.dump(2) + "\n");
     std::printf("batch: shard %s done; merge the shards with: fieldtrack batch --merge %s\n",
                 options.shard.c_str(), dir.c_str());
     return 0;

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/file_io.h"
 #include "engine/random.h"
 #include "experiments/metrics.h"
 #include "experiments/run.h"
@@ -31,16 +32,6 @@ std::string csvField(const std::string& s) {
 }
 
 std::string csvNumber(double v) { return std::isfinite(v) ? formatDoubleExact(v) : ""; }
-
-Json readJson(const fs::path& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path.string());
-  try {
-    return Json::parse(f);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
-  }
-}
 
 /// The ok runs' values of metric `m` for alternative `alt`, in run order, nulls left out.
 std::vector<double> valuesOf(const std::vector<RunRecord>& records, int alt, std::size_t m) {
@@ -166,14 +157,14 @@ RunRecord readRunRecord(const BatchPlan& plan, const std::string& batch_dir, int
   const fs::path dir = batchRunDir(batch_dir, run);
   if (fs::exists(dir / "summary.json")) {
     r.status = RunStatus::kOk;
-    const Json j = readJson(dir / "summary.json");
+    const Json j = readJsonFile(dir / "summary.json");
     for (std::size_t m = 0; m < headlineMetrics().size(); ++m) {
       const Json::json_pointer p(headlineMetrics()[m].summary_pointer);
       if (j.contains(p) && j.at(p).is_number()) r.metrics[m] = j.at(p).get<double>();
     }
   } else if (fs::exists(dir / "failure.json")) {
     r.status = RunStatus::kFailed;
-    const Json j = readJson(dir / "failure.json");
+    const Json j = readJsonFile(dir / "failure.json");
     const auto reason = j.is_object() ? j.find("reason") : j.end();
     r.failure = reason != j.end() && reason->is_string() ? reason->get<std::string>()
                                                          : "(failure.json gives no reason)";

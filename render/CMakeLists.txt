@@ -8,7 +8,7 @@ add_library(ft_render
   run_data.cc
 )
 target_include_directories(ft_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ft_render PUBLIC PkgConfig::CAIRO PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(ft_render PUBLIC ft_engine PkgConfig::CAIRO PRIVATE nlohmann_json::nlohmann_json)
 
 # The 3-D scene and the video (DESIGN.md section 9), a library of its own so that the figures need
 # no GL. Linking: OSMesa directly (pkg-config osmesa); libEGL is dlopen'ed at run time

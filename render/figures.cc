@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
+#include "engine/file_io.h"
 #include "render/styles.h"
 
 namespace ft {
@@ -578,10 +578,7 @@ void writeRunFigures(const std::string& run_dir) {
     f.figure.save(stem, plot::kDefaultDpi, f.title);
     writeCsv(stem + ".csv", f.data);
   }
-  const std::string md = (out / "table1.md").string();
-  std::ofstream file(md, std::ios::binary);
-  file << table1Markdown(run);
-  if (!file) throw std::runtime_error(md + ": cannot write the file");
+  writeFileAtomically((out / "table1.md").string(), table1Markdown(run));
 }
 
 }  // namespace ft

@@ -2,10 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "engine/file_io.h"
 
 namespace ft {
 namespace {
@@ -40,18 +41,12 @@ std::string stringAt(const Json& j, const std::string& key) {
 RunData loadRunData(const std::string& run_dir) {
   const fs::path dir(run_dir);
   const std::string summary_path = (dir / "summary.json").string();
-  std::ifstream f(summary_path);
-  if (!f) {
+  if (!fs::exists(summary_path)) {
     throw std::runtime_error(summary_path +
                              ": cannot open the file (a run directory without summary.json is "
                              "incomplete)");
   }
-  Json j;
-  try {
-    j = Json::parse(f);
-  } catch (const Json::exception& e) {
-    throw std::runtime_error(summary_path + ": not valid JSON: " + e.what());
-  }
+  const Json j = readJsonFile(summary_path);
   if (!j.is_object()) throw std::runtime_error(summary_path + ": expected a JSON object");
 
   RunData r;
