@@ -1,14 +1,12 @@
 #include "controller/reference.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
-#include <string_view>
 
 #include "engine/angles.h"
+#include "engine/csv_reader.h"
 
 namespace ft {
 namespace {
@@ -243,31 +241,9 @@ void appendStrip(std::vector<ReferencePoint>& pts, const PaperPatternOptions& o,
 // ---------------------------------------------------------------------------------------------
 // CSV references.
 
-std::string_view trim(std::string_view v) {
-  const auto first = v.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  const auto last = v.find_last_not_of(" \t\r");
-  return v.substr(first, last - first + 1);
-}
-
-std::vector<std::string_view> splitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
-/// Parses a finite number (locale-independent); false if the field is anything else.
-bool parseNumber(std::string_view f, double& out) {
-  if (!f.empty() && f.front() == '+') f.remove_prefix(1);
-  if (f.empty()) return false;
-  const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), out);
-  return ec == std::errc() && ptr == f.data() + f.size() && std::isfinite(out);
+/// A CSV field as a finite number; false for anything else (nan and inf included).
+bool finiteNumber(const std::string& field, double& out) {
+  return parseCsvNumber(field, out) && std::isfinite(out);
 }
 
 /// Unit tangent heading at point i from the quadratic through i and its neighbours (the three
@@ -359,70 +335,68 @@ Reference Reference::paperPattern(const PaperPatternOptions& o) {
 }
 
 Reference Reference::fromCsv(const std::string& path, double speed_mps, double strip_min_radius_m) {
-  std::ifstream in(path);
-  if (!in) throw ReferenceError(path + ": cannot open the file for reading");
-  const auto fail = [&](int line, const std::string& what) {
-    throw ReferenceError(path + ":" + std::to_string(line) + ": " + what);
+  CsvLines csv;
+  try {
+    csv = readCsvFile(path);
+  } catch (const CsvError& e) {
+    throw ReferenceError(e.what());
+  }
+  const auto fail = [&](std::size_t line, const std::string& what) {
+    throw ReferenceError(csv.where(line) + what);
   };
   if (!(std::isfinite(strip_min_radius_m) && strip_min_radius_m > 0.0)) {
     throw ReferenceError(path + ": strip_min_radius_m must be positive, found " +
                          formatNumber(strip_min_radius_m));
   }
+  if (!csv.has_header) {
+    fail(std::max<std::size_t>(csv.lines, 1), "expected a header row (x,y or x,y,t), found none");
+  }
+  const std::vector<std::string>& header = csv.header.fields;
+  if (header.size() < 2 || header.size() > 3) {
+    fail(csv.header.line, "expected a header row with 2 or 3 columns (x,y or x,y,t), found " +
+                              std::to_string(header.size()));
+  }
+  double number = 0.0;
+  if (std::all_of(header.begin(), header.end(),
+                  [&](const std::string& f) { return finiteNumber(f, number); })) {
+    fail(csv.header.line, "expected a header row (x,y or x,y,t), found numbers");
+  }
+  const std::size_t columns = header.size();
+  const char* names = columns == 2 ? "x,y" : "x,y,t";
 
   std::vector<Eigen::Vector2d> xy;
   std::vector<double> t_raw;
-  std::vector<int> lines;
-  std::size_t columns = 0;
-  int line_no = 0;
-  std::string line;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string_view body = trim(line);
-    if (body.empty()) continue;
-    const auto fields = splitFields(body);
-    if (columns == 0) {
-      if (fields.size() < 2 || fields.size() > 3) {
-        fail(line_no, "expected a header row with 2 or 3 columns (x,y or x,y,t), found " +
-                          std::to_string(fields.size()));
-      }
-      double v = 0.0;
-      if (std::all_of(fields.begin(), fields.end(),
-                      [&](std::string_view f) { return parseNumber(f, v); })) {
-        fail(line_no, "expected a header row (x,y or x,y,t), found numbers");
-      }
-      columns = fields.size();
-      continue;
-    }
-    const char* names = columns == 2 ? "x,y" : "x,y,t";
+  std::vector<std::size_t> lines;
+  for (const CsvRecord& row : csv.rows) {
+    const std::vector<std::string>& fields = row.fields;
     double v[3] = {0.0, 0.0, 0.0};
     for (std::size_t k = 0; k < fields.size() && k < 3; ++k) {
-      if (!parseNumber(fields[k], v[k])) {
-        fail(line_no, "expected " + std::to_string(columns) + " numbers (" + names + "), found '" +
-                          std::string(fields[k]) + "'");
+      if (!finiteNumber(fields[k], v[k])) {
+        fail(row.line, "expected " + std::to_string(columns) + " numbers (" + names + "), found '" +
+                           fields[k] + "'");
       }
     }
     if (fields.size() != columns) {
-      fail(line_no, "expected " + std::to_string(columns) + " numbers (" + names +
-                        ", as in the header), found " + std::to_string(fields.size()));
+      fail(row.line, "expected " + std::to_string(columns) + " numbers (" + names +
+                         ", as in the header), found " + std::to_string(fields.size()));
     }
     const Eigen::Vector2d p(v[0], v[1]);
     if (!xy.empty() && (p - xy.back()).norm() <= kDuplicatePoint_m) {
-      fail(line_no, "point (" + formatNumber(p.x()) + ", " + formatNumber(p.y()) +
-                        ") repeats the previous point (line " + std::to_string(lines.back()) +
-                        "); consecutive points must differ");
+      fail(row.line, "point (" + formatNumber(p.x()) + ", " + formatNumber(p.y()) +
+                         ") repeats the previous point (line " + std::to_string(lines.back()) +
+                         "); consecutive points must differ");
     }
     if (columns == 3 && !t_raw.empty() && !(v[2] > t_raw.back())) {
-      fail(line_no, "expected t to increase strictly, found " + formatNumber(v[2]) + " s after " +
-                        formatNumber(t_raw.back()) + " s (line " + std::to_string(lines.back()) +
-                        ")");
+      fail(row.line, "expected t to increase strictly, found " + formatNumber(v[2]) + " s after " +
+                         formatNumber(t_raw.back()) + " s (line " + std::to_string(lines.back()) +
+                         ")");
     }
     xy.push_back(p);
     if (columns == 3) t_raw.push_back(v[2]);
-    lines.push_back(line_no);
+    lines.push_back(row.line);
   }
-  if (columns == 0) fail(std::max(line_no, 1), "expected a header row (x,y or x,y,t), found none");
   if (xy.size() < 2) {
-    fail(line_no, "expected at least 2 points, found " + std::to_string(xy.size()));
+    fail(csv.lines, "expected at least 2 points, found " + std::to_string(xy.size()));
   }
   if (columns == 2 && !(std::isfinite(speed_mps) && speed_mps > 0.0)) {
     throw ReferenceError(path + ": speed_mps must be positive for an x,y reference, found " +

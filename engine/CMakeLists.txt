@@ -1,4 +1,5 @@
 add_library(ft_engine
+  csv_reader.cc
   file_io.cc
   ocp/qp_kkt.cc
   ocp/qp_solver.cc

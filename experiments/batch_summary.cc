@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/csv_reader.h"
 #include "engine/file_io.h"
 #include "engine/random.h"
 #include "experiments/metrics.h"
@@ -276,32 +276,26 @@ std::string errorSamplesCsv(const BatchPlan& plan, const std::vector<RunRecord>&
       "cross_track_true_m\n";
   for (const RunRecord& r : records) {
     if (r.status != RunStatus::kOk) continue;
-    const fs::path path = fs::path(batchRunDir(batch_dir, r.index)) / "samples.csv";
-    std::ifstream f(path);
-    std::string line;
-    if (!f || !std::getline(f, line)) throw std::runtime_error("cannot read " + path.string());
-    const auto fields = [](const std::string& l) {
-      std::vector<std::string> out;
-      std::stringstream ss(l);
-      for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
-      return out;
-    };
-    const std::vector<std::string> header = fields(line);
+    const std::string path = (fs::path(batchRunDir(batch_dir, r.index)) / "samples.csv").string();
+    const CsvLines samples = readCsvFile(path);
+    if (!samples.has_header) throw std::runtime_error("cannot read " + path + ": no header row");
+    const std::vector<std::string>& header = samples.header.fields;
     std::vector<std::size_t> at;
     for (const char* c : kColumns) {
       const auto it = std::find(header.begin(), header.end(), c);
       if (it == header.end()) {
-        throw std::runtime_error(path.string() + ": no column '" + c + "' in the header");
+        throw std::runtime_error(path + ": no column '" + c + "' in the header");
       }
       at.push_back(static_cast<std::size_t>(it - header.begin()));
     }
     const std::string prefix = csvField(plan.alternatives()[r.alternative].label) + "," +
                                std::to_string(r.index) + "," + std::to_string(r.seed_index);
-    while (std::getline(f, line)) {
-      const std::vector<std::string> cells = fields(line);
+    for (const CsvRecord& row : samples.rows) {
+      const std::vector<std::string>& cells = row.fields;
       if (cells.size() != header.size()) {
-        throw std::runtime_error(path.string() + ": a row with " + std::to_string(cells.size()) +
-                                 " cells, expected " + std::to_string(header.size()));
+        throw std::runtime_error(samples.where(row.line) + "a row with " +
+                                 std::to_string(cells.size()) + " cells, expected " +
+                                 std::to_string(header.size()));
       }
       const std::string& segment = cells[at[0]];
       if (segment != "strip" && segment != "headland") continue;

@@ -1,21 +1,16 @@
 #pragma once
 // A recorded run's CSV files (samples.csv, timing.csv: DESIGN.md section 8) read back for figures.
-// One header row, then one row per sample, comma separated, no quoting. Numbers are parsed without
-// the locale; "nan", "-nan" (what printf writes for a NaN), "inf" and "-inf" are numbers.
-// Malformed input is an error that names the file, the line and the column (1-based).
+// One header row, then one row per sample, comma separated, no quoting, split by the project's one
+// CSV reader (engine/csv_reader.h, which also says how numbers are read). Malformed input is an
+// error that names the file, the line and the column (1-based).
 
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace ft {
+#include "engine/csv_reader.h"
 
-/// A malformed or missing CSV file; what() reads "FILE:LINE:COLUMN: what was expected, found".
-class CsvError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace ft {
 
 /// A CSV table held as text, converted column by column on request.
 class CsvTable {
@@ -26,8 +21,8 @@ class CsvTable {
   /// Parses text; `source` names it in errors.
   static CsvTable parse(const std::string& text, const std::string& source);
 
-  const std::vector<std::string>& header() const { return header_; }
-  std::size_t rows() const { return rows_.size(); }
+  const std::vector<std::string>& header() const { return lines_.header.fields; }
+  std::size_t rows() const { return lines_.rows.size(); }
   bool has(const std::string& column) const;
 
   /// The column as numbers. Throws CsvError for a missing column or a field that is not a number.
@@ -36,12 +31,11 @@ class CsvTable {
   std::vector<std::string> strings(const std::string& column) const;
 
  private:
+  /// The table of split lines, its header and row lengths checked.
+  static CsvTable fromLines(CsvLines lines);
   std::size_t indexOf(const std::string& column) const;
 
-  std::string source_;
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
-  std::vector<std::size_t> line_of_row_;  ///< 1-based line number in the file
+  CsvLines lines_;  ///< the header and the rows, each with its line number
 };
 
 /// One column of a CSV file to write: numbers, or text when `text` is not empty.
@@ -51,8 +45,9 @@ struct CsvColumn {
   std::vector<std::string> text;
 };
 
-/// Writes the columns with a header row; numbers as %.10g, NaN as "nan". Throws CsvError when the
-/// columns differ in length or the file cannot be written.
+/// Writes the columns with a header row; numbers as %.10g, NaN as "nan"; atomically
+/// (engine/file_io.h). Throws CsvError when the columns differ in length or the file cannot be
+/// written (naming the file and the reason).
 void writeCsv(const std::string& path, const std::vector<CsvColumn>& columns);
 
 }  // namespace ft

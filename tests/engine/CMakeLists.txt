@@ -2,6 +2,7 @@
 ft_add_test(random_test SOURCES random_test.cc LIBS ft_engine)
 ft_add_test(angles_test SOURCES angles_test.cc LIBS ft_engine)
 ft_add_test(file_io_test SOURCES file_io_test.cc LIBS ft_engine Threads::Threads)
+ft_add_test(csv_reader_test SOURCES csv_reader_test.cc LIBS ft_engine)
 ft_add_test(rk4_sensitivity_test SOURCES rk4_sensitivity_test.cc LIBS ft_vehicle)
 ft_add_test(condensing_test SOURCES condensing_test.cc LIBS ft_vehicle)
 ft_add_test(qp_solver_test SOURCES qp_solver_test.cc qp_test_problems.cc LIBS ft_engine)
