@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/ocp/line_search.h"
+
 namespace ft {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -223,17 +225,13 @@ int Nmpc::solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterat
     const double step = w_.tail(kNu * N_).norm();
     if (step < tol) return it;
     // Backtracking on the exact (simulated) objective.
-    double alpha = 1.0;
-    bool accepted = false;
-    for (int ls = 0; ls < 30 && !accepted; ++ls, alpha *= 0.5) {
-      for (int i = 0; i < N_; ++i) trial[i] = u_[i] + alpha * w_.segment<kNu>(kNz + kNu * i);
-      const double c = simulatedCost(z0, u1_hat_mps, trial);
-      if (c <= cost + kCostRoundoff * std::abs(cost)) {
-        cost = c;
-        accepted = true;
-      }
-    }
-    if (!accepted) return -1;  // no descent along the Gauss–Newton direction
+    const ocp::LineSearchResult ls =
+        ocp::backtrackingLineSearch(cost, kCostRoundoff, [&](double alpha) {
+          for (int i = 0; i < N_; ++i) trial[i] = u_[i] + alpha * w_.segment<kNu>(kNz + kNu * i);
+          return simulatedCost(z0, u1_hat_mps, trial);
+        });
+    if (!ls.accepted) return -1;  // no descent along the Gauss–Newton direction
+    cost = ls.cost;
     u_ = trial;
     rollout(u_);
   }

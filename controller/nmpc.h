@@ -108,9 +108,10 @@ class Nmpc {
   /// Objective of Eq. 5 plus the slack terms for controls u from z0, by forward simulation.
   double simulatedCost(const AugVec& z0, double u1_hat_mps, const std::vector<ControlVec>& u) const;
 
-  /// Gauss–Newton iterated to convergence with a backtracking line search on simulatedCost,
-  /// for a fixed z0 and references (the oracle comparison). Returns the number of iterations,
-  /// or -1 if it did not converge within max_iterations.
+  /// Gauss–Newton iterated to convergence with a backtracking line search on simulatedCost
+  /// (ocp::backtrackingLineSearch), for a fixed z0 and references (the oracle comparison).
+  /// Returns the number of iterations, or -1 if it did not converge within max_iterations or the
+  /// search found no step of descent (it then takes none).
   int solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterations, double tol);
 
  private:

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/ocp/line_search.h"
+
 namespace ft {
 namespace {
 
@@ -372,18 +374,21 @@ int Mhe::solveToConvergence(int max_iterations, double tol) {
       lm_params_ = options_.levenberg_marquardt_params;
       return it;
     }
-    double alpha = 1.0;
+    // Near the optimum the decrease drops below the rounding of the cost; the search accepts it.
     AugVec trial_z0 = z_[0];
-    for (int ls = 0; ls < 40; ++ls, alpha *= 0.5) {
-      trial_z0 = z_[0] + alpha * w_.head<kNz>();
-      for (int i = 0; i < N_; ++i) trial_u[i] = u_[i] + alpha * w_.segment<kNu>(cond_.uColumn(i));
-      const double c = windowCost(win, trial_z0, trial_u);
-      // Near the optimum the decrease drops below the rounding of the cost; accept it there.
-      if (c <= cost + kCostRounding * std::abs(cost)) {
-        cost = c;
-        break;
-      }
+    const ocp::LineSearchResult ls =
+        ocp::backtrackingLineSearch(cost, kCostRounding, [&](double alpha) {
+          trial_z0 = z_[0] + alpha * w_.head<kNz>();
+          for (int i = 0; i < N_; ++i) {
+            trial_u[i] = u_[i] + alpha * w_.segment<kNu>(cond_.uColumn(i));
+          }
+          return windowCost(win, trial_z0, trial_u);
+        });
+    if (!ls.accepted) {  // no descent along the Gauss–Newton direction
+      lm_params_ = options_.levenberg_marquardt_params;
+      return -1;
     }
+    cost = ls.cost;
     z_[0] = trial_z0;
     u_ = trial_u;
     rollout();

@@ -18,10 +18,10 @@
 //
 // P_e is the arrival-cost root P_L with the paper's mu heuristic (Sec. 6): when fewer than two of
 // the window's steering-angle readings exceed 10 deg, mu's column is multiplied by sqrt(10)
-// (its weight by 10), and in such a window mu's weight is never below a floor. The newest reading is not known when
-// the Hessian is prepared; the count uses the window's known readings and the predicted delta of
-// the newest node. P_L and zbar follow the smoothed EKF update (estimator/arrival_cost.h) once the
-// window is full; beta is never wrapped.
+// (its weight by 10), and in such a window mu's weight is never below a floor. The newest reading
+// is not known when the Hessian is prepared; the count uses the window's known readings and the
+// predicted delta of the newest node. P_L and zbar follow the smoothed EKF update
+// (estimator/arrival_cost.h) once the window is full; beta is never wrapped.
 //
 // Preparation (before the measurement of t_{k+1}): apply the last step, update the arrival cost
 // (window full), shift (or grow) with the just-issued command as the new interval's input guess,
@@ -171,8 +171,9 @@ class Mhe {
                     const std::vector<ControlVec>& u) const;
 
   /// Gauss–Newton iterated on the window of the last feedback, from the current solution, with a
-  /// backtracking line search on windowCost (the oracle comparison). Returns the iterations, or
-  /// -1 without convergence (step norm below tol) within max_iterations. Allocates.
+  /// backtracking line search on windowCost (ocp::backtrackingLineSearch; the oracle comparison).
+  /// Returns the iterations, or -1 without convergence (step norm below tol) within
+  /// max_iterations or when the search finds no step of descent (it then takes none). Allocates.
   int solveToConvergence(int max_iterations, double tol);
 
  private:
