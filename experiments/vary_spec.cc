@@ -34,20 +34,9 @@ bool inRange(const KeySpec& k, double v) {
   return above && below;
 }
 
-}  // namespace
-
-VarySpec parseVarySpec(const std::string& key_equals_spec, const Scenario& base) {
-  const std::string where = "--vary " + key_equals_spec;
-  const std::size_t eq = key_equals_spec.find('=');
-  if (eq == std::string::npos) {
-    throw ScenarioError(where, "",
-                        "expected key=SPEC, e.g. kinematic.kappa=uniform(0.6,0.9) or "
-                        "controller=nmpc,pure_pursuit");
-  }
-  VarySpec spec;
-  spec.text = key_equals_spec;
-  spec.keys = split(trim(key_equals_spec.substr(0, eq)), '+');
-  const std::string body = trim(key_equals_spec.substr(eq + 1));
+/// The keys of a spec exist, are not `seed` and are listed once.
+void checkKeys(const VarySpec& spec, const std::string& body, const std::string& where,
+               const Scenario& base) {
   for (const std::string& key : spec.keys) {
     if (findScenarioKey(key) == nullptr) {
       Scenario probe = base;
@@ -63,17 +52,25 @@ VarySpec parseVarySpec(const std::string& key_equals_spec, const Scenario& base)
       throw ScenarioError(where, key, "key '" + key + "' is listed twice");
     }
   }
-  const std::string& key = spec.keys.front();
-  if (body.empty()) throw ScenarioError(where, key, "no values after '='");
+}
 
-  // The canonical text of one value of key `k`, checked by the scenario's own parser.
-  const auto canonical = [&](const std::string& k, const std::string& value) {
+/// What the steps that parse a spec's values share: its name in messages, its first key (named
+/// in messages about its values) and the scenario whose parser checks the values.
+struct ValueParser {
+  const std::string& where;
+  const std::string& key;
+  const Scenario& base;
+
+  /// The canonical text of one value of key `k`, checked by the scenario's own parser.
+  std::string canonical(const std::string& k, const std::string& value) const {
     if (value.empty()) throw ScenarioError(where, k, "empty value in the list");
     Scenario probe = base;
     probe.set(k, value, where);
     return probe.text(k);
-  };
-  const auto number = [&](const std::string& value, const char* what) {
+  }
+
+  /// A finite number, `what` naming it in the message when it is not one.
+  double number(const std::string& value, const char* what) const {
     double v = 0.0;
     const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
     if (value.empty() || ec != std::errc() || end != value.data() + value.size() ||
@@ -82,82 +79,123 @@ VarySpec parseVarySpec(const std::string& key_equals_spec, const Scenario& base)
                           std::string("expected a number for ") + what + ", found '" + value + "'");
     }
     return v;
-  };
-
-  const std::size_t open = body.find('(');
-  if (open == std::string::npos) {
-    spec.kind = VarySpec::Kind::kAlternatives;
-    for (const std::string& item : split(body, ',')) {
-      const std::vector<std::string> parts = split(item, '+');
-      if (parts.size() != spec.keys.size()) {
-        throw ScenarioError(where, key,
-                            "alternative '" + item + "' has " + std::to_string(parts.size()) +
-                                " values separated by '+', expected one per key (" +
-                                std::to_string(spec.keys.size()) + ")");
-      }
-      std::vector<std::string> values;
-      for (std::size_t i = 0; i < parts.size(); ++i) {
-        values.push_back(canonical(spec.keys[i], parts[i]));
-      }
-      spec.values.push_back(values);
-    }
-  } else {
-    const std::string name = trim(body.substr(0, open));
-    if (spec.keys.size() != 1) {
-      throw ScenarioError(where, key,
-                          name +
-                              "(...) varies one key; several keys joined by '+' take a comma "
-                              "list of alternatives");
-    }
-    if (body.back() != ')') {
-      throw ScenarioError(where, key, "expected " + name + "(...) to end with ')'");
-    }
-    const std::vector<std::string> args = split(body.substr(open + 1, body.size() - open - 2), ',');
-    if (name == "uniform" || name == "normal") {
-      if (findScenarioKey(key)->type != KeyType::kDouble) {
-        throw ScenarioError(where, key,
-                            name + "(...) draws real numbers, but '" + key +
-                                "' is not a real-valued key: use choice(...) or a comma list");
-      }
-      const bool uniform = name == "uniform";
-      if (args.size() != 2) {
-        throw ScenarioError(where, key,
-                            name + (uniform ? "(a,b)" : "(m,s)") + " takes 2 arguments, found " +
-                                std::to_string(args.size()));
-      }
-      spec.kind = uniform ? VarySpec::Kind::kUniform : VarySpec::Kind::kNormal;
-      spec.a = number(args[0], uniform ? "a" : "m");
-      spec.b = number(args[1], uniform ? "b" : "s");
-      canonical(key, args[0]);  // a (or the mean) must be a valid value of the key
-      if (uniform) {
-        canonical(key, args[1]);
-        if (!(spec.a < spec.b)) {
-          throw ScenarioError(
-              where, key, "uniform(a,b) needs a < b, found a = " + args[0] + ", b = " + args[1]);
-        }
-      } else if (!(spec.b > 0.0)) {
-        throw ScenarioError(
-            where, key,
-            "normal(m,s) needs s > 0, found s = " + args[1] + " (for one value use --set)");
-      }
-    } else if (name == "choice") {
-      spec.kind = VarySpec::Kind::kChoice;
-      for (const std::string& v : args) spec.values.push_back({canonical(key, v)});
-    } else {
-      throw ScenarioError(where, key,
-                          "unknown distribution '" + name +
-                              "'; expected uniform(a,b), normal(m,s), choice(v1,v2,...) or a "
-                              "comma list of alternatives v1,v2,...");
-    }
   }
+};
+
+/// A comma list of alternatives, each with a value per key joined by '+'.
+void parseAlternatives(const ValueParser& p, const std::string& body, VarySpec& spec) {
+  spec.kind = VarySpec::Kind::kAlternatives;
+  for (const std::string& item : split(body, ',')) {
+    const std::vector<std::string> parts = split(item, '+');
+    if (parts.size() != spec.keys.size()) {
+      throw ScenarioError(p.where, p.key,
+                          "alternative '" + item + "' has " + std::to_string(parts.size()) +
+                              " values separated by '+', expected one per key (" +
+                              std::to_string(spec.keys.size()) + ")");
+    }
+    std::vector<std::string> values;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      values.push_back(p.canonical(spec.keys[i], parts[i]));
+    }
+    spec.values.push_back(values);
+  }
+}
+
+/// uniform(a,b) or normal(m,s) (`name`) of a real-valued key, from its arguments.
+void parseRealDistribution(const ValueParser& p, const std::string& name,
+                           const std::vector<std::string>& args, VarySpec& spec) {
+  if (findScenarioKey(p.key)->type != KeyType::kDouble) {
+    throw ScenarioError(p.where, p.key,
+                        name + "(...) draws real numbers, but '" + p.key +
+                            "' is not a real-valued key: use choice(...) or a comma list");
+  }
+  const bool uniform = name == "uniform";
+  if (args.size() != 2) {
+    throw ScenarioError(p.where, p.key,
+                        name + (uniform ? "(a,b)" : "(m,s)") + " takes 2 arguments, found " +
+                            std::to_string(args.size()));
+  }
+  spec.kind = uniform ? VarySpec::Kind::kUniform : VarySpec::Kind::kNormal;
+  spec.a = p.number(args[0], uniform ? "a" : "m");
+  spec.b = p.number(args[1], uniform ? "b" : "s");
+  p.canonical(p.key, args[0]);  // a (or the mean) must be a valid value of the key
+  if (uniform) {
+    p.canonical(p.key, args[1]);
+    if (!(spec.a < spec.b)) {
+      throw ScenarioError(p.where, p.key,
+                          "uniform(a,b) needs a < b, found a = " + args[0] + ", b = " + args[1]);
+    }
+  } else if (!(spec.b > 0.0)) {
+    throw ScenarioError(
+        p.where, p.key,
+        "normal(m,s) needs s > 0, found s = " + args[1] + " (for one value use --set)");
+  }
+}
+
+/// A distribution NAME(args) of one key; `open` is the position of its '(' in `body`.
+void parseDistribution(const ValueParser& p, const std::string& body, std::size_t open,
+                       VarySpec& spec) {
+  const std::string name = trim(body.substr(0, open));
+  if (spec.keys.size() != 1) {
+    throw ScenarioError(p.where, p.key,
+                        name +
+                            "(...) varies one key; several keys joined by '+' take a comma "
+                            "list of alternatives");
+  }
+  if (body.back() != ')') {
+    throw ScenarioError(p.where, p.key, "expected " + name + "(...) to end with ')'");
+  }
+  const std::vector<std::string> args = split(body.substr(open + 1, body.size() - open - 2), ',');
+  if (name == "uniform" || name == "normal") {
+    parseRealDistribution(p, name, args, spec);
+  } else if (name == "choice") {
+    spec.kind = VarySpec::Kind::kChoice;
+    for (const std::string& v : args) spec.values.push_back({p.canonical(p.key, v)});
+  } else {
+    throw ScenarioError(p.where, p.key,
+                        "unknown distribution '" + name +
+                            "'; expected uniform(a,b), normal(m,s), choice(v1,v2,...) or a "
+                            "comma list of alternatives v1,v2,...");
+  }
+}
+
+void checkNoValueListedTwice(const ValueParser& p, const VarySpec& spec) {
   for (std::size_t i = 0; i < spec.values.size(); ++i) {
     if (std::find(spec.values.begin(), spec.values.begin() + i, spec.values[i]) !=
         spec.values.begin() + i) {
       std::string joined;
       for (const std::string& v : spec.values[i]) joined += (joined.empty() ? "" : "+") + v;
-      throw ScenarioError(where, key, "value '" + joined + "' is listed twice");
+      throw ScenarioError(p.where, p.key, "value '" + joined + "' is listed twice");
     }
   }
+}
+
+}  // namespace
+
+VarySpec parseVarySpec(const std::string& key_equals_spec, const Scenario& base) {
+  const std::string where = "--vary " + key_equals_spec;
+  const std::size_t eq = key_equals_spec.find('=');
+  if (eq == std::string::npos) {
+    throw ScenarioError(where, "",
+                        "expected key=SPEC, e.g. kinematic.kappa=uniform(0.6,0.9) or "
+                        "controller=nmpc,pure_pursuit");
+  }
+  VarySpec spec;
+  spec.text = key_equals_spec;
+  spec.keys = split(trim(key_equals_spec.substr(0, eq)), '+');
+  const std::string body = trim(key_equals_spec.substr(eq + 1));
+  checkKeys(spec, body, where, base);
+  const std::string& key = spec.keys.front();
+  if (body.empty()) throw ScenarioError(where, key, "no values after '='");
+
+  const ValueParser parser{where, key, base};
+  const std::size_t open = body.find('(');
+  if (open == std::string::npos) {
+    parseAlternatives(parser, body, spec);
+  } else {
+    parseDistribution(parser, body, open, spec);
+  }
+  checkNoValueListedTwice(parser, spec);
   return spec;
 }
 
