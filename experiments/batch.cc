@@ -292,16 +292,170 @@ std::vector<std::string> missingShards(const fs::path& dir, const BatchPlan& pla
   return out;
 }
 
+/// The runs this invocation owns: all of them, or the slice of --shard I/N.
+struct OwnedRuns {
+  RunRange range;
+  int shard_index = 0, shard_count = 0;  ///< 0 without --shard
+};
+
+OwnedRuns ownedRuns(const BatchPlan& plan, const std::string& shard) {
+  OwnedRuns owned{{0, plan.runCount()}};
+  if (!shard.empty()) {
+    std::tie(owned.shard_index, owned.shard_count) = parseShard(shard);
+    owned.range = plan.shard(owned.shard_index, owned.shard_count);
+  }
+  return owned;
+}
+
+/// The runs of `range` without a summary.json, in order.
+std::vector<int> runsToDo(const fs::path& dir, RunRange range) {
+  std::vector<int> to_do;
+  for (int k = range.begin; k < range.end; ++k) {
+    if (!fs::exists(fs::path(batchRunDir(dir.string(), k)) / "summary.json")) to_do.push_back(k);
+  }
+  return to_do;
+}
+
+void printBatchStart(const BatchPlan& plan, const std::string& shard, const OwnedRuns& owned,
+                     int already_done, int to_do, int jobs, const fs::path& dir) {
+  std::printf(
+      "batch: %d runs (%d seeds x %d alternatives)%s, %d complete, %d to run, %d at a "
+      "time, into %s\n",
+      plan.runCount(), plan.seeds(), static_cast<int>(plan.alternatives().size()),
+      owned.shard_count ? (", shard " + shard + ": runs " + std::to_string(owned.range.begin) +
+                           "-" + std::to_string(owned.range.end - 1))
+                              .c_str()
+                        : "",
+      already_done, to_do, jobs, dir.c_str());
+  std::fflush(stdout);
+}
+
+/// The runs of one `fieldtrack batch` in flight: each in a child process of its own, at most
+/// `jobs` at a time; records how each ended and forwards a stop signal to the running ones.
+class BatchRunner {
+ public:
+  BatchRunner(const BatchPlan& plan, const fs::path& dir, int jobs,
+              const std::vector<std::string>& wrapper, const std::string& self,
+              BatchProgress& progress)
+      : plan_(plan), dir_(dir), jobs_(jobs), wrapper_(wrapper), self_(self), progress_(progress) {}
+
+  /// Runs `to_do` until all have ended or a stop signal came and the running ones have ended.
+  void run(const std::vector<int>& to_do) {
+    to_do_ = &to_do;
+    while ((pool_.stopSignal() == 0 && next_ < to_do.size()) || pool_.running() > 0) {
+      startRuns();
+      collectExits();
+      forwardStop();
+      progress_.tick();
+    }
+  }
+
+  int stopSignal() const { return pool_.stopSignal(); }
+  /// The runs that a rerun has to run: never started, or stopped by the signal.
+  int left() const { return static_cast<int>(to_do_->size() - next_) + interrupted_; }
+
+ private:
+  void startRuns() {
+    while (pool_.stopSignal() == 0 && next_ < to_do_->size() &&
+           pool_.running() < static_cast<std::size_t>(jobs_)) {
+      startRun((*to_do_)[next_++]);
+    }
+  }
+
+  void startRun(int k) {
+    const fs::path run_dir = batchRunDir(dir_.string(), k);
+    fs::create_directories(run_dir);
+    fs::remove(run_dir / "failure.json");
+    try {
+      writeFileAtomically(run_dir / "scenario.yaml", plan_.scenarioOf(k).toYaml(versionString()));
+    } catch (const ScenarioError& e) {
+      writeFailure(run_dir, plan_, k, e.what(), nullptr, "");
+      progress_.note("run " + std::to_string(k) + " failed: " + e.what());
+      progress_.runEnded(true);
+      return;
+    }
+    ChildCommand c;
+    c.argv = wrapper_;
+    for (const std::string& a : {self_, std::string("run"), (run_dir / "scenario.yaml").string(),
+                                 std::string("--out"), run_dir.string()}) {
+      c.argv.push_back(a);
+    }
+    c.env_overrides = kChildEnvironment;
+    c.stdout_path = (run_dir / "stdout.txt").string();
+    c.stderr_path = (run_dir / "stderr.txt").string();
+    pool_.start(k, c);
+  }
+
+  void collectExits() {
+    for (const ChildExit& e : pool_.wait(kWaitSlice)) {
+      const fs::path run_dir = batchRunDir(dir_.string(), e.id);
+      const bool complete = fs::exists(run_dir / "summary.json");
+      if (complete && !e.signaled && e.code == 0) {
+        progress_.runEnded(false);
+        continue;
+      }
+      const bool stopped = pool_.stopSignal() != 0 && e.signaled &&
+                           (e.code == SIGINT || e.code == SIGTERM || e.code == SIGKILL);
+      if (stopped) {
+        ++interrupted_;  // not a failure: a rerun runs it again
+        continue;
+      }
+      const std::string tail = stderrTail(run_dir / "stderr.txt");
+      std::string reason = e.describe();
+      if (!e.signaled && e.code == 0) reason += " without summary.json";
+      if (!lastLine(tail).empty()) reason += ": " + lastLine(tail);
+      fs::remove(run_dir / "summary.json");
+      writeFailure(run_dir, plan_, e.id, reason, &e, tail);
+      progress_.note("run " + std::to_string(e.id) + " failed: " + reason + " (see " +
+                     (run_dir / "stderr.txt").string() + ")");
+      progress_.runEnded(true);
+    }
+  }
+
+  /// The first stop signal goes on to the children; a second one kills them.
+  void forwardStop() {
+    if (pool_.stopSignal() != 0 && !forwarded_) {
+      forwarded_ = true;
+      pool_.signalAll(pool_.stopSignal());
+      progress_.note("stopping: " + std::string(strsignal(pool_.stopSignal())) + " forwarded to " +
+                     std::to_string(pool_.running()) + " running runs; waiting for them");
+    }
+    if (pool_.stopCount() > 1 && !killed_) {
+      killed_ = true;
+      pool_.signalAll(SIGKILL);
+    }
+  }
+
+  const BatchPlan& plan_;
+  const fs::path& dir_;
+  const int jobs_;
+  const std::vector<std::string>& wrapper_;
+  const std::string& self_;
+  BatchProgress& progress_;
+  ProcessPool pool_;
+  const std::vector<int>* to_do_ = nullptr;
+  std::size_t next_ = 0;
+  int interrupted_ = 0;
+  bool forwarded_ = false, killed_ = false;
+};
+
+void writeShardMarker(const fs::path& dir, const OwnedRuns& owned) {
+  Json marker;
+  marker["shard"] = owned.shard_index;
+  marker["of"] = owned.shard_count;
+  marker["first_run"] = owned.range.begin;
+  marker["last_run"] = owned.range.end - 1;
+  marker["fieldtrack_version"] = versionString();
+  fs::create_directories(dir / "shards");
+  writeFileAtomically(dir / "shards" / shardMarkerName(owned.shard_index, owned.shard_count),
+                      marker.dump(2) + "\n");
+}
+
 }  // namespace
 
 int runBatch(const Scenario& base, const BatchOptions& options) {
   const BatchPlan plan(base, options.runs, options.vary);
-  RunRange range{0, plan.runCount()};
-  int shard_index = 0, shard_count = 0;
-  if (!options.shard.empty()) {
-    std::tie(shard_index, shard_count) = parseShard(options.shard);
-    range = plan.shard(shard_index, shard_count);
-  }
+  const OwnedRuns owned = ownedRuns(plan, options.shard);
   if (options.jobs < 0) {
     throw ScenarioError("--jobs", "", "expected at least 1, found " + std::to_string(options.jobs));
   }
@@ -313,116 +467,27 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
   fs::create_directories(dir / "runs");
   checkOrWriteManifest(dir, plan);
 
-  std::vector<int> to_do;
-  int already_done = 0;
-  for (int k = range.begin; k < range.end; ++k) {
-    if (fs::exists(fs::path(batchRunDir(dir.string(), k)) / "summary.json")) {
-      ++already_done;
-    } else {
-      to_do.push_back(k);
-    }
-  }
-  std::printf(
-      "batch: %d runs (%d seeds x %d alternatives)%s, %d complete, %d to run, %d at a "
-      "time, into %s\n",
-      plan.runCount(), plan.seeds(), static_cast<int>(plan.alternatives().size()),
-      shard_count ? (", shard " + options.shard + ": runs " + std::to_string(range.begin) + "-" +
-                     std::to_string(range.end - 1))
-                        .c_str()
-                  : "",
-      already_done, static_cast<int>(to_do.size()), jobs, dir.c_str());
-  std::fflush(stdout);
+  const std::vector<int> to_do = runsToDo(dir, owned.range);
+  const int already_done = owned.range.end - owned.range.begin - static_cast<int>(to_do.size());
+  printBatchStart(plan, options.shard, owned, already_done, static_cast<int>(to_do.size()), jobs,
+                  dir);
 
-  BatchProgress progress(stdout, ::isatty(STDOUT_FILENO) == 1, range.end - range.begin,
+  BatchProgress progress(stdout, ::isatty(STDOUT_FILENO) == 1, owned.range.end - owned.range.begin,
                          already_done, static_cast<int>(to_do.size()));
-  ProcessPool pool;
-  std::size_t next = 0;
-  int interrupted = 0;
-  bool forwarded = false, killed = false;
-  while ((pool.stopSignal() == 0 && next < to_do.size()) || pool.running() > 0) {
-    while (pool.stopSignal() == 0 && next < to_do.size() &&
-           pool.running() < static_cast<std::size_t>(jobs)) {
-      const int k = to_do[next++];
-      const fs::path run_dir = batchRunDir(dir.string(), k);
-      fs::create_directories(run_dir);
-      fs::remove(run_dir / "failure.json");
-      try {
-        writeFileAtomically(run_dir / "scenario.yaml", plan.scenarioOf(k).toYaml(versionString()));
-      } catch (const ScenarioError& e) {
-        writeFailure(run_dir, plan, k, e.what(), nullptr, "");
-        progress.note("run " + std::to_string(k) + " failed: " + e.what());
-        progress.runEnded(true);
-        continue;
-      }
-      ChildCommand c;
-      c.argv = wrapper;
-      for (const std::string& a : {self, std::string("run"), (run_dir / "scenario.yaml").string(),
-                                   std::string("--out"), run_dir.string()}) {
-        c.argv.push_back(a);
-      }
-      c.env_overrides = kChildEnvironment;
-      c.stdout_path = (run_dir / "stdout.txt").string();
-      c.stderr_path = (run_dir / "stderr.txt").string();
-      pool.start(k, c);
-    }
-
-    for (const ChildExit& e : pool.wait(kWaitSlice)) {
-      const fs::path run_dir = batchRunDir(dir.string(), e.id);
-      const bool complete = fs::exists(run_dir / "summary.json");
-      if (complete && !e.signaled && e.code == 0) {
-        progress.runEnded(false);
-        continue;
-      }
-      const bool stopped = pool.stopSignal() != 0 && e.signaled &&
-                           (e.code == SIGINT || e.code == SIGTERM || e.code == SIGKILL);
-      if (stopped) {
-        ++interrupted;  // not a failure: a rerun runs it again
-        continue;
-      }
-      const std::string tail = stderrTail(run_dir / "stderr.txt");
-      std::string reason = e.describe();
-      if (!e.signaled && e.code == 0) reason += " without summary.json";
-      if (!lastLine(tail).empty()) reason += ": " + lastLine(tail);
-      fs::remove(run_dir / "summary.json");
-      writeFailure(run_dir, plan, e.id, reason, &e, tail);
-      progress.note("run " + std::to_string(e.id) + " failed: " + reason + " (see " +
-                    (run_dir / "stderr.txt").string() + ")");
-      progress.runEnded(true);
-    }
-
-    if (pool.stopSignal() != 0 && !forwarded) {
-      forwarded = true;
-      pool.signalAll(pool.stopSignal());
-      progress.note("stopping: " + std::string(strsignal(pool.stopSignal())) + " forwarded to " +
-                    std::to_string(pool.running()) + " running runs; waiting for them");
-    }
-    if (pool.stopCount() > 1 && !killed) {
-      killed = true;
-      pool.signalAll(SIGKILL);
-    }
-    progress.tick();
-  }
+  BatchRunner runner(plan, dir, jobs, wrapper, self, progress);
+  runner.run(to_do);
   progress.finish();
 
-  if (pool.stopSignal() != 0) {
-    const int left = static_cast<int>(to_do.size() - next) + interrupted;
+  if (runner.stopSignal() != 0) {
     std::printf(
         "batch: stopped by signal %d (%s); %d runs left to run: rerun the same command "
         "to finish them\n",
-        pool.stopSignal(), strsignal(pool.stopSignal()), left);
+        runner.stopSignal(), strsignal(runner.stopSignal()), runner.left());
     std::fflush(stdout);
-    return 128 + pool.stopSignal();
+    return 128 + runner.stopSignal();
   }
-  if (shard_count != 0) {
-    Json marker;
-    marker["shard"] = shard_index;
-    marker["of"] = shard_count;
-    marker["first_run"] = range.begin;
-    marker["last_run"] = range.end - 1;
-    marker["fieldtrack_version"] = versionString();
-    fs::create_directories(dir / "shards");
-    writeFileAtomically(dir / "shards" / shardMarkerName(shard_index, shard_count),
-                        marker.dump(2) + "\n");
+  if (owned.shard_count != 0) {
+    writeShardMarker(dir, owned);
     std::printf("batch: shard %s done; merge the shards with: fieldtrack batch --merge %s\n",
                 options.shard.c_str(), dir.c_str());
     return 0;
