@@ -69,93 +69,122 @@ void VideoOverlay::drawPanel(cairo_t* cr, const TrackState& now, double t_s) {
   }
 }
 
-void VideoOverlay::drawChart(cairo_t* cr, const RunTrack& track, const TrackState& now,
-                             double t_s) {
-  const double s = scale_;
-  double cx, cy, cw, ch;
-  chartArea(cx, cy, cw, ch);
-  const double t_lo = t_s - options_.window_s, t_hi = t_s;
-  const std::size_t first = track.intervalAt(std::max(t_lo, track.startTime()));
-  // The y range: from 0 to the largest error in the window, widened to a nice step (>= 0.1 m).
-  double peak = std::max(now.error_true_m, now.error_est_m);
-  for (std::size_t i = first; i <= now.k; ++i) {
-    peak = std::max({peak, track.error_true_m[i], track.error_est_m[i]});
-  }
-  double y_lo = 0.0, y_hi = std::max(0.1, peak);
-  plot::niceBounds(y_lo, y_hi, 4);
-  const plot::Scale sx(t_lo, t_hi, cx, cx + cw), sy(0.0, y_hi, cy + ch, cy);
+namespace {
 
+/// Where the strip chart draws: its plot area [px], the time window and the scales.
+struct ChartFrame {
+  double x = 0.0, y = 0.0, w = 0.0, h = 0.0;
+  double t_hi = 0.0, y_hi = 0.0;
+  std::size_t first = 0;  ///< the first track sample in the window
+  plot::Scale sx, sy;
+};
+
+/// One error series of the chart: its recorded values, its value now, its look.
+struct ChartSeries {
+  const std::vector<double>* v;
+  double present;
+  plot::SeriesStyle style;
+  double width_px;
+};
+
+/// The grid, the error and time ticks and the title, on the chart's white panel.
+void drawChartAxes(cairo_t* cr, const ChartFrame& f, double s, double window_s, std::string& text) {
   setColour(cr, plot::kWhite, 0.78);
-  roundedRect(cr, cx - 62 * s, cy - 30 * s, cw + 74 * s, ch + 62 * s, 8 * s);
+  roundedRect(cr, f.x - 62 * s, f.y - 30 * s, f.w + 74 * s, f.h + 62 * s, 8 * s);
   cairo_fill(cr);
   // Grid and y ticks.
-  const double step = plot::niceStep(0.0, y_hi, 4);
+  const double step = plot::niceStep(0.0, f.y_hi, 4);
   char buf[32];
   plot::setFont(cr, plot::Font{14.0 * s});
   cairo_set_line_width(cr, 1.0 * s);
-  for (double v = 0.0; v <= y_hi + 1e-9 * step; v += step) {
+  for (double v = 0.0; v <= f.y_hi + 1e-9 * step; v += step) {
     setColour(cr, plot::kLightGrey);
-    cairo_move_to(cr, cx, sy.toPoint(v));
-    cairo_line_to(cr, cx + cw, sy.toPoint(v));
+    cairo_move_to(cr, f.x, f.sy.toPoint(v));
+    cairo_line_to(cr, f.x + f.w, f.sy.toPoint(v));
     cairo_stroke(cr);
     setColour(cr, plot::Colour{0.3, 0.3, 0.3});
-    text_ = plot::formatTick(v, step);
-    plot::drawText(cr, cx - 8 * s, sy.toPoint(v), text_, plot::HAlign::kRight,
+    text = plot::formatTick(v, step);
+    plot::drawText(cr, f.x - 8 * s, f.sy.toPoint(v), text, plot::HAlign::kRight,
                    plot::VAlign::kMiddle);
   }
   // Time ticks every 10 s, labelled relative to now.
-  for (double dt = 0.0; dt <= options_.window_s + 1e-9; dt += 10.0) {
+  for (double dt = 0.0; dt <= window_s + 1e-9; dt += 10.0) {
     std::snprintf(buf, sizeof buf, dt == 0.0 ? "now" : "\u2212%.0f s", dt);
-    text_ = buf;
-    plot::drawText(cr, sx.toPoint(t_hi - dt), cy + ch + 6 * s, text_,
+    text = buf;
+    plot::drawText(cr, f.sx.toPoint(f.t_hi - dt), f.y + f.h + 6 * s, text,
                    dt == 0.0 ? plot::HAlign::kRight : plot::HAlign::kCenter, plot::VAlign::kTop);
   }
   setColour(cr, plot::Colour{0.2, 0.2, 0.2});
   plot::setFont(cr, plot::Font{15.0 * s, true});
-  text_ = "tracking error [m]";
-  plot::drawText(cr, cx, cy - 10 * s, text_, plot::HAlign::kLeft, plot::VAlign::kBaseline);
+  text = "tracking error [m]";
+  plot::drawText(cr, f.x, f.y - 10 * s, text, plot::HAlign::kLeft, plot::VAlign::kBaseline);
+}
 
-  // The two series, clipped to the plot area; the present as the last point.
+/// The series, clipped to the plot area; the present as the last point.
+void drawChartSeries(cairo_t* cr, const ChartFrame& f, double s, const RunTrack& track,
+                     const TrackState& now, double t_s, const ChartSeries (&series)[2]) {
   cairo_save(cr);
-  cairo_rectangle(cr, cx, cy - 2 * s, cw, ch + 4 * s);
+  cairo_rectangle(cr, f.x, f.y - 2 * s, f.w, f.h + 4 * s);
   cairo_clip(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  struct SeriesSpec {
-    const std::vector<double>* v;
-    double present;
-    plot::SeriesStyle style;
-    double width_px;
-  };
-  const SeriesSpec series[2] = {
-      {&track.error_true_m, now.error_true_m, plot::style::truth(), 4.0},
-      {&track.error_est_m, now.error_est_m, plot::style::estimate(), 2.0}};
-  for (const SeriesSpec& sp : series) {
+  for (const ChartSeries& sp : series) {
     cairo_set_line_width(cr, sp.width_px * s);
     setColour(cr, sp.style.colour, sp.style.opacity < 1.0 ? 0.7 : 1.0);
-    cairo_move_to(cr, sx.toPoint(track.t_s[first]), sy.toPoint((*sp.v)[first]));
-    for (std::size_t i = first + 1; i <= now.k; ++i) {
-      cairo_line_to(cr, sx.toPoint(track.t_s[i]), sy.toPoint((*sp.v)[i]));
+    cairo_move_to(cr, f.sx.toPoint(track.t_s[f.first]), f.sy.toPoint((*sp.v)[f.first]));
+    for (std::size_t i = f.first + 1; i <= now.k; ++i) {
+      cairo_line_to(cr, f.sx.toPoint(track.t_s[i]), f.sy.toPoint((*sp.v)[i]));
     }
-    cairo_line_to(cr, sx.toPoint(t_s), sy.toPoint(sp.present));
+    cairo_line_to(cr, f.sx.toPoint(t_s), f.sy.toPoint(sp.present));
     cairo_stroke(cr);
   }
   cairo_restore(cr);
-  // Legend, top right of the chart.
+}
+
+/// The legend, top right of the chart.
+void drawChartLegend(cairo_t* cr, const ChartFrame& f, double s, const ChartSeries (&series)[2],
+                     std::string& text) {
   plot::setFont(cr, plot::Font{14.0 * s});
-  double lx = cx + cw;
+  double lx = f.x + f.w;
   for (int i = 1; i >= 0; --i) {
-    text_ = i == 0 ? "true" : "estimated";
-    const double tw = plot::textWidth(cr, text_);
+    text = i == 0 ? "true" : "estimated";
+    const double tw = plot::textWidth(cr, text);
     setColour(cr, plot::Colour{0.2, 0.2, 0.2});
-    plot::drawText(cr, lx, cy - 10 * s, text_, plot::HAlign::kRight, plot::VAlign::kBaseline);
+    plot::drawText(cr, lx, f.y - 10 * s, text, plot::HAlign::kRight, plot::VAlign::kBaseline);
     lx -= tw + 6 * s;
     setColour(cr, series[i].style.colour);
     cairo_set_line_width(cr, series[i].width_px * s);
-    cairo_move_to(cr, lx - 22 * s, cy - 15 * s);
-    cairo_line_to(cr, lx, cy - 15 * s);
+    cairo_move_to(cr, lx - 22 * s, f.y - 15 * s);
+    cairo_line_to(cr, lx, f.y - 15 * s);
     cairo_stroke(cr);
     lx -= 22 * s + 16 * s;
   }
+}
+
+}  // namespace
+
+void VideoOverlay::drawChart(cairo_t* cr, const RunTrack& track, const TrackState& now,
+                             double t_s) {
+  ChartFrame f;
+  chartArea(f.x, f.y, f.w, f.h);
+  const double t_lo = t_s - options_.window_s;
+  f.t_hi = t_s;
+  f.first = track.intervalAt(std::max(t_lo, track.startTime()));
+  // The y range: from 0 to the largest error in the window, widened to a nice step (>= 0.1 m).
+  double peak = std::max(now.error_true_m, now.error_est_m);
+  for (std::size_t i = f.first; i <= now.k; ++i) {
+    peak = std::max({peak, track.error_true_m[i], track.error_est_m[i]});
+  }
+  double y_lo = 0.0;
+  f.y_hi = std::max(0.1, peak);
+  plot::niceBounds(y_lo, f.y_hi, 4);
+  f.sx = plot::Scale(t_lo, f.t_hi, f.x, f.x + f.w);
+  f.sy = plot::Scale(0.0, f.y_hi, f.y + f.h, f.y);
+  const ChartSeries series[2] = {
+      {&track.error_true_m, now.error_true_m, plot::style::truth(), 4.0},
+      {&track.error_est_m, now.error_est_m, plot::style::estimate(), 2.0}};
+  drawChartAxes(cr, f, scale_, options_.window_s, text_);
+  drawChartSeries(cr, f, scale_, track, now, t_s, series);
+  drawChartLegend(cr, f, scale_, series, text_);
 }
 
 }  // namespace ft
