@@ -533,7 +533,16 @@ void Axes::draw(cairo_t* cr) const {
   const Scale sx = xScale(), sy = yScale();
   cairo_save(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  drawSpans(cr, sx);
+  // Grid and ticks under the data; the frame over it.
+  drawTicks(cr, sx, sy);
+  drawSeries(cr, sx, sy);
+  drawFrameAndNotes(cr, sx, sy);
+  drawLegend(cr);
+  cairo_restore(cr);
+}
 
+void Axes::drawSpans(cairo_t* cr, const Scale& sx) const {
   cairo_save(cr);
   cairo_rectangle(cr, area_.x, area_.y, area_.w, area_.h);
   cairo_clip(cr);
@@ -545,60 +554,72 @@ void Axes::draw(cairo_t* cr) const {
     cairo_fill(cr);
   }
   cairo_restore(cr);
+}
 
-  // Grid and ticks under the data; the frame over it.
-  drawTicks(cr, sx, sy);
-
+void Axes::drawSeries(cairo_t* cr, const Scale& sx, const Scale& sy) const {
   cairo_save(cr);
   cairo_rectangle(cr, area_.x, area_.y, area_.w, area_.h);
   cairo_clip(cr);
   for (const Series& s : series_) {
-    const SeriesStyle& st = s.style;
-    setColour(cr, st.colour, st.opacity);
+    setColour(cr, s.style.colour, s.style.opacity);
     if (s.kind == Series::kLegendOnly) continue;
     if (s.kind != Series::kData) {
-      if (st.width_pt <= 0.0) continue;
-      cairo_set_line_width(cr, st.width_pt);
-      setDash(cr, st.dash, st.width_pt);
-      if (s.kind == Series::kHLine && usable(s.y[0], y_log_)) {
-        cairo_move_to(cr, area_.x, sy.toPoint(s.y[0]));
-        cairo_line_to(cr, area_.x + area_.w, sy.toPoint(s.y[0]));
-      }
-      if (s.kind == Series::kVLine && usable(s.x[0], x_log_)) {
-        cairo_move_to(cr, sx.toPoint(s.x[0]), area_.y);
-        cairo_line_to(cr, sx.toPoint(s.x[0]), area_.y + area_.h);
-      }
-      cairo_stroke(cr);
-      continue;
-    }
-    if (st.width_pt > 0.0) {
-      cairo_set_line_width(cr, st.width_pt);
-      setDash(cr, st.dash, st.width_pt);
-      bool pen_down = false;
-      for (std::size_t i = 0; i < s.x.size(); ++i) {
-        if (!usable(s.x[i], x_log_) || !usable(s.y[i], y_log_)) {
-          pen_down = false;
-          continue;
-        }
-        const double px = sx.toPoint(s.x[i]), py = sy.toPoint(s.y[i]);
-        if (pen_down) {
-          cairo_line_to(cr, px, py);
-        } else {
-          cairo_move_to(cr, px, py);
-          pen_down = true;
-        }
-      }
-      cairo_stroke(cr);
-    }
-    if (st.marker != Marker::kNone) {
-      for (std::size_t i = 0; i < s.x.size(); ++i) {
-        if (!usable(s.x[i], x_log_) || !usable(s.y[i], y_log_)) continue;
-        drawMarker(cr, sx.toPoint(s.x[i]), sy.toPoint(s.y[i]), st);
-      }
+      drawReferenceLine(cr, s, sx, sy);
+    } else {
+      drawData(cr, s, sx, sy);
     }
   }
   cairo_restore(cr);
+}
 
+/// A horizontal or vertical line across the plot area.
+void Axes::drawReferenceLine(cairo_t* cr, const Series& s, const Scale& sx, const Scale& sy) const {
+  const SeriesStyle& st = s.style;
+  if (st.width_pt <= 0.0) return;
+  cairo_set_line_width(cr, st.width_pt);
+  setDash(cr, st.dash, st.width_pt);
+  if (s.kind == Series::kHLine && usable(s.y[0], y_log_)) {
+    cairo_move_to(cr, area_.x, sy.toPoint(s.y[0]));
+    cairo_line_to(cr, area_.x + area_.w, sy.toPoint(s.y[0]));
+  }
+  if (s.kind == Series::kVLine && usable(s.x[0], x_log_)) {
+    cairo_move_to(cr, sx.toPoint(s.x[0]), area_.y);
+    cairo_line_to(cr, sx.toPoint(s.x[0]), area_.y + area_.h);
+  }
+  cairo_stroke(cr);
+}
+
+/// A data series: its line, broken at unusable points, then its markers.
+void Axes::drawData(cairo_t* cr, const Series& s, const Scale& sx, const Scale& sy) const {
+  const SeriesStyle& st = s.style;
+  if (st.width_pt > 0.0) {
+    cairo_set_line_width(cr, st.width_pt);
+    setDash(cr, st.dash, st.width_pt);
+    bool pen_down = false;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!usable(s.x[i], x_log_) || !usable(s.y[i], y_log_)) {
+        pen_down = false;
+        continue;
+      }
+      const double px = sx.toPoint(s.x[i]), py = sy.toPoint(s.y[i]);
+      if (pen_down) {
+        cairo_line_to(cr, px, py);
+      } else {
+        cairo_move_to(cr, px, py);
+        pen_down = true;
+      }
+    }
+    cairo_stroke(cr);
+  }
+  if (st.marker != Marker::kNone) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!usable(s.x[i], x_log_) || !usable(s.y[i], y_log_)) continue;
+      drawMarker(cr, sx.toPoint(s.x[i]), sy.toPoint(s.y[i]), st);
+    }
+  }
+}
+
+void Axes::drawFrameAndNotes(cairo_t* cr, const Scale& sx, const Scale& sy) const {
   setColour(cr, okabe_ito::kBlack);
   cairo_set_line_width(cr, kFrameWidth_pt);
   cairo_set_dash(cr, nullptr, 0, 0.0);
@@ -612,9 +633,6 @@ void Axes::draw(cairo_t* cr) const {
     setFont(cr, n.font);
     drawText(cr, sx.toPoint(n.x) + n.dx_pt, sy.toPoint(n.y) + n.dy_pt, n.text, n.h, n.v);
   }
-
-  drawLegend(cr);
-  cairo_restore(cr);
 }
 
 // --- Figure ------------------------------------------------------------------------------------

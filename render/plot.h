@@ -190,6 +190,11 @@ class Axes {
   };
   void resolveLimits(double& x_lo, double& x_hi, double& y_lo, double& y_hi) const;
   void drawTicks(cairo_t* cr, const Scale& sx, const Scale& sy) const;
+  void drawSpans(cairo_t* cr, const Scale& sx) const;
+  void drawSeries(cairo_t* cr, const Scale& sx, const Scale& sy) const;
+  void drawReferenceLine(cairo_t* cr, const Series& s, const Scale& sx, const Scale& sy) const;
+  void drawData(cairo_t* cr, const Series& s, const Scale& sx, const Scale& sy) const;
+  void drawFrameAndNotes(cairo_t* cr, const Scale& sx, const Scale& sy) const;
   void drawLegend(cairo_t* cr) const;
 
   Rect area_;
