@@ -203,9 +203,37 @@ FieldScene::FieldScene(GlContext& context, const Terrain& terrain, const SceneOp
       mesh_(buildTerrainMesh(terrain, options.terrain_triangles)),
       tractor_(options.tractor),
       lod_distance_m_(static_cast<float>(options.lod_distance_m)) {
+  createFramebuffer(options.msaa_samples);
+
+  lit_ = makeProgram(withHeader(kLitVertex).c_str(), kLitFragment);
+  ground_ = makeProgram(withHeader(kGroundVertex).c_str(), withHeader(kGroundFragment).c_str());
+  constexpr const char* kSkirt = "#define FT_SKIRT 1\n";
+  skirt_ = makeProgram(withHeader(kGroundVertex, kSkirt).c_str(),
+                       withHeader(kGroundFragment, kSkirt).c_str());
+  sky_ = makeProgram(kSkyVertex, kSkyFragment);
+
+  uploadTerrain();
+  uploadSoilTexture();
+
+  body_gl_ = uploadLit(tractor_.body(), false);
+  front_wheel_gl_ = uploadLit(tractor_.frontWheel(), false);
+  rear_wheel_gl_ = uploadLit(tractor_.rearWheel(), false);
+  ribbons_gl_ = uploadLit({}, true);
+  gl_.GenVertexArrays(1, &sky_vao_);
+  ribbon_vertices_.reserve(1 << 14);
+
+  const GLenum err = gl_.GetError();
+  if (err != GL_NO_ERROR) {
+    throw GlError(std::string(glBackendName(ctx_.backend())) +
+                  ": OpenGL error while building the scene: " + std::to_string(err));
+  }
+}
+
+/// The multisampled colour and depth buffers the scene is drawn into.
+void FieldScene::createFramebuffer(int msaa_samples) {
   GLint max_samples = 1;
   gl_.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  samples_ = std::clamp(options.msaa_samples, 1, std::max(1, static_cast<int>(max_samples)));
+  samples_ = std::clamp(msaa_samples, 1, std::max(1, static_cast<int>(max_samples)));
   const int w = ctx_.width(), h = ctx_.height();
   gl_.GenRenderbuffers(1, &colour_rb_);
   gl_.BindRenderbuffer(GL_RENDERBUFFER, colour_rb_);
@@ -224,15 +252,10 @@ FieldScene::FieldScene(GlContext& context, const Terrain& terrain, const SceneOp
                   "-sample scene framebuffer is incomplete (status " + std::to_string(status) +
                   ")");
   }
+}
 
-  lit_ = makeProgram(withHeader(kLitVertex).c_str(), kLitFragment);
-  ground_ = makeProgram(withHeader(kGroundVertex).c_str(), withHeader(kGroundFragment).c_str());
-  constexpr const char* kSkirt = "#define FT_SKIRT 1\n";
-  skirt_ = makeProgram(withHeader(kGroundVertex, kSkirt).c_str(),
-                       withHeader(kGroundFragment, kSkirt).c_str());
-  sky_ = makeProgram(kSkyVertex, kSkyFragment);
-
-  // Terrain: one vertex buffer, one index buffer holding the tiles one after the other.
+/// Terrain: one vertex buffer, one index buffer holding the tiles one after the other.
+void FieldScene::uploadTerrain() {
   gl_.GenVertexArrays(1, &terrain_gl_.vao);
   gl_.BindVertexArray(terrain_gl_.vao);
   gl_.GenBuffers(1, &terrain_gl_.vbo);
@@ -255,7 +278,9 @@ FieldScene::FieldScene(GlContext& context, const Terrain& terrain, const SceneOp
   gl_.EnableVertexAttribArray(1);
   gl_.EnableVertexAttribArray(2);
   gl_.BindVertexArray(0);
+}
 
+void FieldScene::uploadSoilTexture() {
   gl_.GenTextures(1, &soil_tex_);
   gl_.BindTexture(GL_TEXTURE_2D, soil_tex_);
   gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -265,19 +290,6 @@ FieldScene::FieldScene(GlContext& context, const Terrain& terrain, const SceneOp
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-
-  body_gl_ = uploadLit(tractor_.body(), false);
-  front_wheel_gl_ = uploadLit(tractor_.frontWheel(), false);
-  rear_wheel_gl_ = uploadLit(tractor_.rearWheel(), false);
-  ribbons_gl_ = uploadLit({}, true);
-  gl_.GenVertexArrays(1, &sky_vao_);
-  ribbon_vertices_.reserve(1 << 14);
-
-  const GLenum err = gl_.GetError();
-  if (err != GL_NO_ERROR) {
-    throw GlError(std::string(glBackendName(ctx_.backend())) +
-                  ": OpenGL error while building the scene: " + std::to_string(err));
-  }
 }
 
 FieldScene::~FieldScene() {
@@ -438,13 +450,15 @@ void FieldScene::buildRibbons(const SceneFrame& f) {
 
 void FieldScene::render(const SceneFrame& f) {
   const int w = ctx_.width(), h = ctx_.height();
-  const Eigen::Vector3f eye = (f.camera.eye_W - origin_W_).cast<float>();
+  FrameView v;
+  v.eye = (f.camera.eye_W - origin_W_).cast<float>();
   const Eigen::Vector3f target = (f.camera.target_W - origin_W_).cast<float>();
-  const Eigen::Matrix4f view_proj =
+  v.view_proj =
       perspective(f.camera.fov_y_rad, static_cast<double>(w) / h, f.camera.near_m, f.camera.far_m) *
-      lookAt(eye, target);
-  const Eigen::Vector3f sun = Eigen::Vector3f(0.45f, -0.35f, 0.82f).normalized();
-  const Eigen::Vector3f horizon = horizonColour(), zenith = zenithColour();
+      lookAt(v.eye, target);
+  v.sun = Eigen::Vector3f(0.45f, -0.35f, 0.82f).normalized();
+  v.horizon = horizonColour();
+  v.zenith = zenithColour();
 
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
   gl_.Viewport(0, 0, w, h);
@@ -455,27 +469,41 @@ void FieldScene::render(const SceneFrame& f) {
   // No colour clear: the sky, drawn last, fills every pixel that nothing else covered.
   gl_.Clear(GL_DEPTH_BUFFER_BIT);
 
-  auto common = [&](const Program& p) {
-    gl_.UseProgram(p.id);
-    gl_.UniformMatrix4fv(p.view_proj, 1, GL_FALSE, view_proj.data());
-    gl_.Uniform3f(p.eye, eye.x(), eye.y(), eye.z());
-    gl_.Uniform3f(p.sun, sun.x(), sun.y(), sun.z());
-    gl_.Uniform2f(p.fog, kFogStart_m, kFogEnd_m);
-    gl_.Uniform3f(p.fog_colour, horizon.x(), horizon.y(), horizon.z());
-  };
+  drawTerrain(v);
+  drawRibbons(f, v);
+  drawTractor(f);
+  drawSky(v);
 
-  // Terrain: the tiles inside the frustum, neighbours in the index buffer merged into one draw;
-  // then the skirt (the last tile) beneath them, textured and fogged per pixel.
+  // Resolve the samples into the context's output.
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, ctx_.outputFramebuffer());
+  gl_.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void FieldScene::useProgram(const Program& p, const FrameView& v) {
+  gl_.UseProgram(p.id);
+  gl_.UniformMatrix4fv(p.view_proj, 1, GL_FALSE, v.view_proj.data());
+  gl_.Uniform3f(p.eye, v.eye.x(), v.eye.y(), v.eye.z());
+  gl_.Uniform3f(p.sun, v.sun.x(), v.sun.y(), v.sun.z());
+  gl_.Uniform2f(p.fog, kFogStart_m, kFogEnd_m);
+  gl_.Uniform3f(p.fog_colour, v.horizon.x(), v.horizon.y(), v.horizon.z());
+}
+
+void FieldScene::useGroundProgram(const Program& p, const FrameView& v) {
   const float range = std::max(1e-3f, mesh_.max_height_m - mesh_.min_height_m);
-  auto ground = [&](const Program& p) {
-    common(p);
-    gl_.Uniform1i(p.soil, 0);
-    gl_.Uniform4f(p.soil_rect, mesh_.soil_origin.x(), mesh_.soil_origin.y(),
-                  1.0f / (mesh_.soil_cols * mesh_.soil_cell_m),
-                  1.0f / (mesh_.soil_rows * mesh_.soil_cell_m));
-    gl_.Uniform2f(p.height_range, mesh_.min_height_m, 1.0f / range);
-  };
-  ground(ground_);
+  useProgram(p, v);
+  gl_.Uniform1i(p.soil, 0);
+  gl_.Uniform4f(p.soil_rect, mesh_.soil_origin.x(), mesh_.soil_origin.y(),
+                1.0f / (mesh_.soil_cols * mesh_.soil_cell_m),
+                1.0f / (mesh_.soil_rows * mesh_.soil_cell_m));
+  gl_.Uniform2f(p.height_range, mesh_.min_height_m, 1.0f / range);
+}
+
+/// Terrain: the tiles inside the frustum, neighbours in the index buffer merged into one draw;
+/// then the skirt (the last tile) beneath them, textured and fogged per pixel.
+void FieldScene::drawTerrain(const FrameView& v) {
+  useGroundProgram(ground_, v);
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, soil_tex_);
   gl_.BindVertexArray(terrain_gl_.vao);
@@ -490,16 +518,16 @@ void FieldScene::render(const SceneFrame& f) {
   const std::size_t field_tiles = mesh_.tiles.size() - 1;
   for (std::size_t i = 0; i <= field_tiles; ++i) {
     const TerrainTile& t = mesh_.tiles[i];
-    if (outsideFrustum(view_proj, t.box)) {
+    if (outsideFrustum(v.view_proj, t.box)) {
       flush();
       continue;
     }
     ++tiles_drawn_;
     if (i == field_tiles) {  // the skirt
       flush();
-      ground(skirt_);
+      useGroundProgram(skirt_, v);
     }
-    const bool coarse = t.box.exteriorDistance(eye) > lod_distance_m_;
+    const bool coarse = t.box.exteriorDistance(v.eye) > lod_distance_m_;
     const std::uint32_t first = coarse ? t.coarse_first_index : t.first_index;
     const std::uint32_t count = coarse ? t.coarse_index_count : t.index_count;
     if (run_count > 0 && run_first + run_count != first) flush();
@@ -507,10 +535,12 @@ void FieldScene::render(const SceneFrame& f) {
     run_count += count;
   }
   flush();
+}
 
-  // Ribbons and markers on the ground, unlit, pulled towards the camera against z-fighting.
+/// Ribbons and markers on the ground, unlit, pulled towards the camera against z-fighting.
+void FieldScene::drawRibbons(const SceneFrame& f, const FrameView& v) {
   buildRibbons(f);
-  common(lit_);
+  useProgram(lit_, v);
   const Eigen::Matrix4f identity = Eigen::Matrix4f::Identity();
   gl_.UniformMatrix4fv(lit_.model, 1, GL_FALSE, identity.data());
   gl_.Uniform1i(lit_.unlit, 1);
@@ -519,8 +549,10 @@ void FieldScene::render(const SceneFrame& f) {
   gl_.BindVertexArray(ribbons_gl_.vao);
   if (ribbons_gl_.count > 0) gl_.DrawArrays(GL_TRIANGLES, 0, ribbons_gl_.count);
   gl_.Disable(GL_POLYGON_OFFSET_FILL);
+}
 
-  // The tractor.
+/// The tractor, lit, with the lit program of drawRibbons still in use.
+void FieldScene::drawTractor(const SceneFrame& f) {
   gl_.Uniform1i(lit_.unlit, 0);
   const std::array<Eigen::Matrix4f, kTractorParts> parts =
       tractor_.partTransforms(f.tractor, origin_W_);
@@ -532,26 +564,22 @@ void FieldScene::render(const SceneFrame& f) {
     gl_.DrawArrays(GL_TRIANGLES, 0, meshes[i]->count);
   }
   gl_.BindVertexArray(0);
+}
 
-  // The sky, last: where the depth is still the cleared far plane.
+/// The sky, last: where the depth is still the cleared far plane.
+void FieldScene::drawSky(const FrameView& v) {
   gl_.DepthFunc(GL_LEQUAL);
   gl_.DepthMask(GL_FALSE);
   gl_.UseProgram(sky_.id);
-  const Eigen::Matrix4f inv = view_proj.inverse();
+  const Eigen::Matrix4f inv = v.view_proj.inverse();
   gl_.UniformMatrix4fv(sky_.inv_view_proj, 1, GL_FALSE, inv.data());
-  gl_.Uniform3f(sky_.horizon, horizon.x(), horizon.y(), horizon.z());
-  gl_.Uniform3f(sky_.zenith, zenith.x(), zenith.y(), zenith.z());
+  gl_.Uniform3f(sky_.horizon, v.horizon.x(), v.horizon.y(), v.horizon.z());
+  gl_.Uniform3f(sky_.zenith, v.zenith.x(), v.zenith.y(), v.zenith.z());
   gl_.BindVertexArray(sky_vao_);
   gl_.DrawArrays(GL_TRIANGLES, 0, 3);
   gl_.BindVertexArray(0);
   gl_.DepthMask(GL_TRUE);
   gl_.DepthFunc(GL_LESS);
-
-  // Resolve the samples into the context's output.
-  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, ctx_.outputFramebuffer());
-  gl_.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 }  // namespace ft

@@ -102,7 +102,21 @@ class FieldScene {
     GLsizei count = 0;
     std::size_t capacity_bytes = 0;
   };
+  /// What every program of one frame is drawn with: the camera, the sun and the fog colours.
+  struct FrameView {
+    Eigen::Matrix4f view_proj;
+    Eigen::Vector3f eye, sun, horizon, zenith;
+  };
+  void createFramebuffer(int msaa_samples);
+  void uploadTerrain();
+  void uploadSoilTexture();
   Program makeProgram(const char* vertex, const char* fragment);
+  void useProgram(const Program& p, const FrameView& v);
+  void useGroundProgram(const Program& p, const FrameView& v);
+  void drawTerrain(const FrameView& v);
+  void drawRibbons(const SceneFrame& f, const FrameView& v);
+  void drawTractor(const SceneFrame& f);
+  void drawSky(const FrameView& v);
   Mesh uploadLit(const std::vector<LitVertex>& v, bool dynamic);
   void uploadDynamic(Mesh& m, const std::vector<LitVertex>& v);
   void buildRibbons(const SceneFrame& f);
