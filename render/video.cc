@@ -47,22 +47,10 @@ void flipToBgra(const std::uint8_t* rgba, int width, int height, cv::Mat& bgra) 
   }
 }
 
-// The edge blend, after the idea of FXAA (Lottes 2009), on the CPU: for each pixel whose luma
-// differs from its 4 neighbours' by more than a threshold, the edge's direction (horizontal or
-// vertical, from the second differences of the 3x3 luma), the neighbour across the edge (the
-// steeper side), then a walk along the edge, up to kSearch pixels each way, to where the pair's
-// mean luma leaves the edge's; the pixel takes from its neighbour across the edge the share
-// that the nearer end's distance says (0.5 at the end of a stair step, 0 in its middle), or the
-// sub-pixel share that its contrast with the 3x3 mean says, whichever is larger.
-void flipToBgraAntiAliased(const std::uint8_t* rgba, int width, int height, cv::Mat& bgra,
-                           std::vector<std::uint8_t>& luma) {
-  constexpr int kSearch = 8;
-  const auto* px = reinterpret_cast<const std::uint32_t*>(rgba);
-  // Pixel (x, y), y counted from the top, of the bottom-up source.
-  auto at = [&](int x, int y) { return px[static_cast<std::size_t>(height - 1 - y) * width + x]; };
-  luma.resize(static_cast<std::size_t>(width) * (height + 1));
-  // The last row of the scratch holds the flags of the row in hand.
-  const auto flags = luma.begin() + static_cast<std::ptrdiff_t>(width) * height;
+constexpr int kEdgeSearch = 8;  // pixels walked along an edge each way
+
+/// The luma (Rec. 601 weights, 8 bits) of the bottom-up source, rows from the top.
+void lumaTopDown(const std::uint32_t* px, int width, int height, std::uint8_t* luma) {
   for (int y = 0; y < height; ++y) {
     std::uint8_t* l = &luma[static_cast<std::size_t>(y) * width];
     const std::uint32_t* src = &px[static_cast<std::size_t>(height - 1 - y) * width];
@@ -72,7 +60,110 @@ void flipToBgraAntiAliased(const std::uint8_t* rgba, int width, int height, cv::
           (77u * (v & 0xFFu) + 151u * ((v >> 8) & 0xFFu) + 28u * ((v >> 16) & 0xFFu)) >> 8);
     }
   }
-  auto L = [&](int x, int y) -> int { return luma[static_cast<std::size_t>(y) * width + x]; };
+}
+
+/// Flags the inner pixels of a row whose contrast with their 4 neighbours calls for the blend
+/// (a few in a hundred); ln, lm, ls are the luma rows above, at and below.
+void flagContrast(const std::uint8_t* ln, const std::uint8_t* lm, const std::uint8_t* ls, int width,
+                  std::uint8_t* flag) {
+  for (int x = 1; x + 1 < width; ++x) {
+    const std::uint8_t hi =
+        std::max(std::max(std::max(lm[x], ln[x]), std::max(ls[x], lm[x - 1])), lm[x + 1]);
+    const std::uint8_t lo =
+        std::min(std::min(std::min(lm[x], ln[x]), std::min(ls[x], lm[x - 1])), lm[x + 1]);
+    const int r = hi - lo;
+    flag[x] = static_cast<std::uint8_t>(r >= 24 && 6 * r >= hi);
+  }
+}
+
+/// The edge at pixel (x, y) of the luma image: the offset of the neighbour across it, and the
+/// share [0, 1] of that neighbour the pixel takes.
+struct EdgeBlend {
+  int dx = 0, dy = 0;
+  double share = 0.0;
+};
+
+EdgeBlend edgeBlend(const std::uint8_t* luma, int width, int height, int x, int y) {
+  auto L = [&](int qx, int qy) -> int { return luma[static_cast<std::size_t>(qy) * width + qx]; };
+  const std::uint8_t* ln = &luma[static_cast<std::size_t>(y - 1) * width];
+  const std::uint8_t* lm = &luma[static_cast<std::size_t>(y) * width];
+  const std::uint8_t* ls = &luma[static_cast<std::size_t>(y + 1) * width];
+  const int m = lm[x], n = ln[x], s = ls[x], w = lm[x - 1], e = lm[x + 1];
+  const int hi = std::max({m, n, s, w, e}), lo = std::min({m, n, s, w, e});
+  const int range = hi - lo;
+  const int nw = ln[x - 1], ne = ln[x + 1], sw = ls[x - 1], se = ls[x + 1];
+  const int horizontal =
+      2 * std::abs(n + s - 2 * m) + std::abs(ne + se - 2 * e) + std::abs(nw + sw - 2 * w);
+  const int vertical =
+      2 * std::abs(w + e - 2 * m) + std::abs(nw + ne - 2 * n) + std::abs(sw + se - 2 * s);
+  const bool horz = horizontal >= vertical;  // the edge runs along the row
+  // The neighbour across the edge, and the step along it.
+  const int a = horz ? n : w, b = horz ? s : e;
+  const bool first = std::abs(a - m) >= std::abs(b - m);
+  EdgeBlend out;
+  out.dx = horz ? 0 : (first ? -1 : 1);
+  out.dy = horz ? (first ? -1 : 1) : 0;
+  const int other = first ? a : b;
+  const int edge2 = m + other;  // twice the edge's luma
+  const int gradient = std::abs(other - m);
+  int ends[2] = {kEdgeSearch, kEdgeSearch};
+  int end_luma2[2] = {edge2, edge2};
+  for (int dir = 0; dir < 2; ++dir) {
+    const int step = dir == 0 ? -1 : 1;
+    for (int i = 1; i <= kEdgeSearch; ++i) {
+      const int qx = horz ? x + step * i : x, qy = horz ? y : y + step * i;
+      if (qx < 0 || qx >= width || qy < 0 || qy >= height || qx + out.dx < 0 ||
+          qx + out.dx >= width || qy + out.dy < 0 || qy + out.dy >= height) {
+        ends[dir] = i;
+        break;
+      }
+      const int pair2 = L(qx, qy) + L(qx + out.dx, qy + out.dy);
+      if (2 * std::abs(pair2 - edge2) >= gradient) {  // |mean - edge| >= gradient / 4
+        ends[dir] = i;
+        end_luma2[dir] = pair2;
+        break;
+      }
+    }
+  }
+  const int nearer = ends[0] <= ends[1] ? 0 : 1;
+  const bool centre_below = 2 * m < edge2;
+  const bool right_side = (end_luma2[nearer] - edge2 < 0) != centre_below;
+  out.share = right_side ? 0.5 - static_cast<double>(ends[nearer]) / (ends[0] + ends[1]) : 0.0;
+  // Sub-pixel aliasing: a pixel unlike the mean of its 3x3.
+  const double mean = (2.0 * (n + s + w + e) + (nw + ne + sw + se)) / 12.0;
+  const double o1 = std::min(1.0, std::abs(mean - m) / range);
+  const double o2 = (-2.0 * o1 + 3.0) * o1 * o1;
+  out.share = std::max(out.share, 0.75 * o2 * o2);
+  return out;
+}
+
+/// c moved towards o by share (8-bit fixed point, per colour channel; alpha from c).
+std::uint32_t blendRgba(std::uint32_t c, std::uint32_t o, double share) {
+  const int k = static_cast<int>(share * 256.0 + 0.5);
+  std::uint32_t out = 0;
+  for (int ch = 0; ch < 24; ch += 8) {
+    const int cc = static_cast<int>((c >> ch) & 0xFFu), oc = static_cast<int>((o >> ch) & 0xFFu);
+    out |= static_cast<std::uint32_t>(cc + (((oc - cc) * k) >> 8)) << ch;
+  }
+  return out;
+}
+
+// The edge blend, after the idea of FXAA (Lottes 2009), on the CPU: for each pixel whose luma
+// differs from its 4 neighbours' by more than a threshold, the edge's direction (horizontal or
+// vertical, from the second differences of the 3x3 luma), the neighbour across the edge (the
+// steeper side), then a walk along the edge, up to kEdgeSearch pixels each way, to where the
+// pair's mean luma leaves the edge's; the pixel takes from its neighbour across the edge the
+// share that the nearer end's distance says (0.5 at the end of a stair step, 0 in its middle), or
+// the sub-pixel share that its contrast with the 3x3 mean says, whichever is larger.
+void flipToBgraAntiAliased(const std::uint8_t* rgba, int width, int height, cv::Mat& bgra,
+                           std::vector<std::uint8_t>& luma) {
+  const auto* px = reinterpret_cast<const std::uint32_t*>(rgba);
+  // Pixel (x, y), y counted from the top, of the bottom-up source.
+  auto at = [&](int x, int y) { return px[static_cast<std::size_t>(height - 1 - y) * width + x]; };
+  luma.resize(static_cast<std::size_t>(width) * (height + 1));
+  // The last row of the scratch holds the flags of the row in hand.
+  const auto flags = luma.begin() + static_cast<std::ptrdiff_t>(width) * height;
+  lumaTopDown(px, width, height, luma.data());
   std::fill(flags, flags + width, std::uint8_t{0});
   for (int y = 0; y < height; ++y) {
     auto* dst = bgra.ptr<std::uint32_t>(y);
@@ -81,21 +172,13 @@ void flipToBgraAntiAliased(const std::uint8_t* rgba, int width, int height, cv::
       for (int x = 0; x < width; ++x) dst[x] = rgbaToBgra(src[x]);
       continue;
     }
-    const std::uint8_t* ln = &luma[static_cast<std::size_t>(y - 1) * width];
-    const std::uint8_t* lm = &luma[static_cast<std::size_t>(y) * width];
-    const std::uint8_t* ls = &luma[static_cast<std::size_t>(y + 1) * width];
     // Three passes a row, the first two vectorised by the compiler: the plain copy, a flag for
-    // the pixels whose contrast calls for the blend (a few in a hundred), then the blend of those.
+    // the pixels whose contrast calls for the blend, then the blend of those.
     for (int x = 0; x < width; ++x) dst[x] = rgbaToBgra(src[x]);
     std::uint8_t* flag = &*flags;
-    for (int x = 1; x + 1 < width; ++x) {
-      const std::uint8_t hi =
-          std::max(std::max(std::max(lm[x], ln[x]), std::max(ls[x], lm[x - 1])), lm[x + 1]);
-      const std::uint8_t lo =
-          std::min(std::min(std::min(lm[x], ln[x]), std::min(ls[x], lm[x - 1])), lm[x + 1]);
-      const int r = hi - lo;
-      flag[x] = static_cast<std::uint8_t>(r >= 24 && 6 * r >= hi);
-    }
+    flagContrast(&luma[static_cast<std::size_t>(y - 1) * width],
+                 &luma[static_cast<std::size_t>(y) * width],
+                 &luma[static_cast<std::size_t>(y + 1) * width], width, flag);
     for (int x = 1; x + 1 < width; ++x) {
       if (x + 8 < width) {
         std::uint64_t eight;
@@ -106,60 +189,8 @@ void flipToBgraAntiAliased(const std::uint8_t* rgba, int width, int height, cv::
         }
       }
       if (!flag[x]) continue;
-      const int m = lm[x], n = ln[x], s = ls[x], w = lm[x - 1], e = lm[x + 1];
-      const int hi = std::max({m, n, s, w, e}), lo = std::min({m, n, s, w, e});
-      const int range = hi - lo;
-      const int nw = ln[x - 1], ne = ln[x + 1], sw = ls[x - 1], se = ls[x + 1];
-      const int horizontal =
-          2 * std::abs(n + s - 2 * m) + std::abs(ne + se - 2 * e) + std::abs(nw + sw - 2 * w);
-      const int vertical =
-          2 * std::abs(w + e - 2 * m) + std::abs(nw + ne - 2 * n) + std::abs(sw + se - 2 * s);
-      const bool horz = horizontal >= vertical;  // the edge runs along the row
-      // The neighbour across the edge, and the step along it.
-      const int a = horz ? n : w, b = horz ? s : e;
-      const bool first = std::abs(a - m) >= std::abs(b - m);
-      const int px_off = horz ? 0 : (first ? -1 : 1), py_off = horz ? (first ? -1 : 1) : 0;
-      const int other = first ? a : b;
-      const int edge2 = m + other;  // twice the edge's luma
-      const int gradient = std::abs(other - m);
-      int ends[2] = {kSearch, kSearch};
-      int end_luma2[2] = {edge2, edge2};
-      for (int dir = 0; dir < 2; ++dir) {
-        const int step = dir == 0 ? -1 : 1;
-        for (int i = 1; i <= kSearch; ++i) {
-          const int qx = horz ? x + step * i : x, qy = horz ? y : y + step * i;
-          if (qx < 0 || qx >= width || qy < 0 || qy >= height || qx + px_off < 0 ||
-              qx + px_off >= width || qy + py_off < 0 || qy + py_off >= height) {
-            ends[dir] = i;
-            break;
-          }
-          const int pair2 = L(qx, qy) + L(qx + px_off, qy + py_off);
-          if (2 * std::abs(pair2 - edge2) >= gradient) {  // |mean - edge| >= gradient / 4
-            ends[dir] = i;
-            end_luma2[dir] = pair2;
-            break;
-          }
-        }
-      }
-      const int nearer = ends[0] <= ends[1] ? 0 : 1;
-      const bool centre_below = 2 * m < edge2;
-      const bool right_side = (end_luma2[nearer] - edge2 < 0) != centre_below;
-      double share =
-          right_side ? 0.5 - static_cast<double>(ends[nearer]) / (ends[0] + ends[1]) : 0.0;
-      // Sub-pixel aliasing: a pixel unlike the mean of its 3x3.
-      const double mean = (2.0 * (n + s + w + e) + (nw + ne + sw + se)) / 12.0;
-      const double o1 = std::min(1.0, std::abs(mean - m) / range);
-      const double o2 = (-2.0 * o1 + 3.0) * o1 * o1;
-      share = std::max(share, 0.75 * o2 * o2);
-      const std::uint32_t c = src[x], o = at(x + px_off, y + py_off);
-      const int k = static_cast<int>(share * 256.0 + 0.5);
-      std::uint32_t out = 0;
-      for (int ch = 0; ch < 24; ch += 8) {
-        const int cc = static_cast<int>((c >> ch) & 0xFFu),
-                  oc = static_cast<int>((o >> ch) & 0xFFu);
-        out |= static_cast<std::uint32_t>(cc + (((oc - cc) * k) >> 8)) << ch;
-      }
-      dst[x] = rgbaToBgra(out);
+      const EdgeBlend e = edgeBlend(luma.data(), width, height, x, y);
+      dst[x] = rgbaToBgra(blendRgba(src[x], at(x + e.dx, y + e.dy), e.share));
     }
   }
 }
