@@ -4,13 +4,9 @@
 #include <cmath>
 #include <memory>
 
+#include "engine/angles.h"
+
 namespace ft {
-namespace {
-
-double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
-
-}  // namespace
-
 LqrDesign designLqr(const LqrOptions& o, double v_mps, double mu, double delta_ff_rad,
                     const Eigen::Matrix3d& warm) {
   const double v = std::max(v_mps, o.min_design_speed_mps);
@@ -67,7 +63,7 @@ Command LqrController::feedback(const Estimate& e, double t_s) {
   const double v = std::max(target.speed_mps, kappa * e.u1_hat_mps);
   const LqrDesign d = designLqr(o_, v, mu, delta_ff, P_);
   P_ = d.P;
-  const Eigen::Vector3d xi(here.lateral_m, wrap(e.x(Ix::beta) - here.point.heading_rad),
+  const Eigen::Vector3d xi(here.lateral_m, wrapPi(e.x(Ix::beta) - here.point.heading_rad),
                            e.x(Ix::delta) - delta_ff);
 
   // The rate bound, and no further than the angle bound within one sample period.

@@ -1,4 +1,6 @@
 add_library(ft_engine
+  csv_reader.cc
+  file_io.cc
   ocp/qp_kkt.cc
   ocp/qp_solver.cc
   random.cc
@@ -9,7 +11,7 @@ target_include_directories(ft_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${FIELDTRACK_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ft_engine PUBLIC PkgConfig::EIGEN3)
+target_link_libraries(ft_engine PUBLIC PkgConfig::EIGEN3 nlohmann_json::nlohmann_json)
 
 # What a plug-in compiles against: the headers and Eigen, no library. The fieldtrack executable
 # that loads a plug-in exports the symbols it uses (experiments/plugin.h).

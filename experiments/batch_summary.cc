@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/csv_reader.h"
+#include "engine/file_io.h"
 #include "engine/random.h"
 #include "experiments/metrics.h"
 #include "experiments/run.h"
@@ -31,16 +32,6 @@ std::string csvField(const std::string& s) {
 }
 
 std::string csvNumber(double v) { return std::isfinite(v) ? formatDoubleExact(v) : ""; }
-
-Json readJson(const fs::path& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path.string());
-  try {
-    return Json::parse(f);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
-  }
-}
 
 /// The ok runs' values of metric `m` for alternative `alt`, in run order, nulls left out.
 std::vector<double> valuesOf(const std::vector<RunRecord>& records, int alt, std::size_t m) {
@@ -166,14 +157,14 @@ RunRecord readRunRecord(const BatchPlan& plan, const std::string& batch_dir, int
   const fs::path dir = batchRunDir(batch_dir, run);
   if (fs::exists(dir / "summary.json")) {
     r.status = RunStatus::kOk;
-    const Json j = readJson(dir / "summary.json");
+    const Json j = readJsonFile(dir / "summary.json");
     for (std::size_t m = 0; m < headlineMetrics().size(); ++m) {
       const Json::json_pointer p(headlineMetrics()[m].summary_pointer);
       if (j.contains(p) && j.at(p).is_number()) r.metrics[m] = j.at(p).get<double>();
     }
   } else if (fs::exists(dir / "failure.json")) {
     r.status = RunStatus::kFailed;
-    const Json j = readJson(dir / "failure.json");
+    const Json j = readJsonFile(dir / "failure.json");
     const auto reason = j.is_object() ? j.find("reason") : j.end();
     r.failure = reason != j.end() && reason->is_string() ? reason->get<std::string>()
                                                          : "(failure.json gives no reason)";
@@ -285,32 +276,26 @@ std::string errorSamplesCsv(const BatchPlan& plan, const std::vector<RunRecord>&
       "cross_track_true_m\n";
   for (const RunRecord& r : records) {
     if (r.status != RunStatus::kOk) continue;
-    const fs::path path = fs::path(batchRunDir(batch_dir, r.index)) / "samples.csv";
-    std::ifstream f(path);
-    std::string line;
-    if (!f || !std::getline(f, line)) throw std::runtime_error("cannot read " + path.string());
-    const auto fields = [](const std::string& l) {
-      std::vector<std::string> out;
-      std::stringstream ss(l);
-      for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
-      return out;
-    };
-    const std::vector<std::string> header = fields(line);
+    const std::string path = (fs::path(batchRunDir(batch_dir, r.index)) / "samples.csv").string();
+    const CsvLines samples = readCsvFile(path);
+    if (!samples.has_header) throw std::runtime_error("cannot read " + path + ": no header row");
+    const std::vector<std::string>& header = samples.header.fields;
     std::vector<std::size_t> at;
     for (const char* c : kColumns) {
       const auto it = std::find(header.begin(), header.end(), c);
       if (it == header.end()) {
-        throw std::runtime_error(path.string() + ": no column '" + c + "' in the header");
+        throw std::runtime_error(path + ": no column '" + c + "' in the header");
       }
       at.push_back(static_cast<std::size_t>(it - header.begin()));
     }
     const std::string prefix = csvField(plan.alternatives()[r.alternative].label) + "," +
                                std::to_string(r.index) + "," + std::to_string(r.seed_index);
-    while (std::getline(f, line)) {
-      const std::vector<std::string> cells = fields(line);
+    for (const CsvRecord& row : samples.rows) {
+      const std::vector<std::string>& cells = row.fields;
       if (cells.size() != header.size()) {
-        throw std::runtime_error(path.string() + ": a row with " + std::to_string(cells.size()) +
-                                 " cells, expected " + std::to_string(header.size()));
+        throw std::runtime_error(samples.where(row.line) + "a row with " +
+                                 std::to_string(cells.size()) + " cells, expected " +
+                                 std::to_string(header.size()));
       }
       const std::string& segment = cells[at[0]];
       if (segment != "strip" && segment != "headland") continue;

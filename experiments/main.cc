@@ -86,171 +86,237 @@ ft::Scenario resolveScenario(const ScenarioArgs& a) {
   return sc;
 }
 
+
+// ---- The subcommands: each one's options, how it is added, and what it does -------------------
+
+struct RunCommand {
+  CLI::App* app = nullptr;
+  ScenarioArgs scenario;
+  std::string out_dir;
+  bool figures = false, video = false;
+  VideoArgs video_args;  ///< the defaults of `fieldtrack video`
+};
+
+void add(CLI::App& root, RunCommand& c) {
+  c.app = root.add_subcommand("run", "run one closed-loop scenario into a run directory");
+  addScenarioOptions(c.app, c.scenario);
+  c.app->add_option("--out", c.out_dir, "run directory to write")->required();
+  c.app->add_flag("--figures", c.figures, "also write the paper's figures into DIR/figures");
+  c.app->add_flag("--video", c.video,
+                  "also write the video into DIR/video.mp4 (from the record)");
+}
+
+int execute(const RunCommand& c) {
+  const ft::Scenario sc = resolveScenario(c.scenario);
+  const ft::RunResult r = ft::runScenario(sc);
+  ft::writeRunDirectory(c.out_dir, sc, r);
+  if (c.figures) ft::writeRunFigures(c.out_dir);
+  std::cout << ft::runReport(sc, r) << "wrote " << c.out_dir << "\n";
+  // The video is rendered after the closed loop, from the files just written.
+  if (c.video) makeVideo(c.out_dir, c.video_args);
+  return 0;
+}
+
+struct BenchCommand {
+  CLI::App* app = nullptr;
+  ScenarioArgs scenario;
+  bool json = false;
+  int samples = 1000;
+};
+
+void add(CLI::App& root, BenchCommand& c) {
+  c.app = root.add_subcommand("bench", "solver phase timings on the paper's problem");
+  addScenarioOptions(c.app, c.scenario);
+  c.app->add_flag("--json", c.json, "print one JSON object");
+  c.app->add_option("--samples", c.samples, "closed-loop samples to time (at least)")
+      ->check(CLI::Range(1, 10000000));
+}
+
+int execute(const BenchCommand& c) {
+  const auto j = ft::benchPhases(resolveScenario(c.scenario), c.samples);
+  std::cout << (c.json ? j.dump(2) + "\n" : ft::benchReport(j));
+  return 0;
+}
+
+struct ListCommand {
+  CLI::App* app = nullptr;
+  std::vector<std::string> plugins;
+};
+
+void add(CLI::App& root, ListCommand& keys, ListCommand& components) {
+  keys.app = root.add_subcommand("keys", "list every scenario key");
+  addPluginOption(keys.app, keys.plugins);
+  components.app = root.add_subcommand(
+      "components", "list the registered plants, estimators, controllers, references and soils");
+  addPluginOption(components.app, components.plugins);
+}
+
+struct DirCommand {
+  CLI::App* app = nullptr;
+  std::string dir;
+  VideoArgs video;
+};
+
+void add(CLI::App& root, DirCommand& figures, DirCommand& video) {
+  figures.app = root.add_subcommand(
+      "figures", "re-render the figures of a recorded run or batch from its files");
+  figures.app->add_option("dir", figures.dir, "run directory")->required();
+  video.app = root.add_subcommand(
+      "video", "render the video of a recorded run (DIR/video.mp4) from its files");
+  video.app->add_option("dir", video.dir, "run directory")->required();
+  addVideoOptions(video.app, video.video);
+}
+
+int executeFigures(const DirCommand& c) {
+  if (std::filesystem::exists(std::filesystem::path(c.dir) / "batch.csv")) {
+    ft::writeBatchFigures(c.dir);
+  } else {
+    ft::writeRunFigures(c.dir);
+  }
+  std::cout << "wrote " << c.dir << "/figures\n";
+  return 0;
+}
+
+struct BatchCommand {
+  CLI::App* app = nullptr;
+  ScenarioArgs scenario;
+  ft::BatchOptions options;
+  std::string merge;
+};
+
+void add(CLI::App& root, BatchCommand& c) {
+  c.app = root.add_subcommand(
+      "batch",
+      "many runs of a scenario in parallel, each replayable from its run directory, summarized "
+      "over seeds; --merge DIR summarizes the shards written into DIR");
+  addScenarioOptions(c.app, c.scenario);
+  c.app
+      ->add_option("--runs", c.options.runs,
+                   "number of seeds; every alternative of --vary runs on every seed")
+      ->check(CLI::Range(1, 10000000));
+  c.app->add_option("--jobs", c.options.jobs, "runs at a time (default: the available cores)")
+      ->check(CLI::Range(1, 4096));
+  c.app
+      ->add_option("--vary", c.options.vary,
+                   "key=uniform(a,b) | normal(m,s) (truncated to the key's range) | "
+                   "choice(v1,v2,...) drawn per seed, or key=v1,v2,... alternatives crossed with "
+                   "the seeds (k1+k2=v1+w1,v2+w2 sets keys together); repeatable")
+      ->allow_extra_args(false);
+  c.app->add_option("--shard", c.options.shard,
+                    "run only the I-th of N slices of the runs, I/N (1-based), into --out");
+  c.app->add_option("--out", c.options.out_dir, "batch directory to write (and resume)");
+  c.app->add_option("--merge", c.merge,
+                    "write batch.csv and batch_summary.json from the runs in this batch directory");
+}
+
+int execute(BatchCommand& c) {
+  CLI::App* b = c.app;
+  if (!c.merge.empty()) {
+    if (b->count("--runs") + b->count("--out") + b->count("--vary") + b->count("--shard") +
+            b->count("--set") + b->count("--preset") + b->count("--seed") +
+            b->count("scenario") + b->count("--plugin") >
+        0) {
+      std::cerr << "fieldtrack batch: --merge DIR takes no other options (the batch's own "
+                   "are in DIR/batch_manifest.json)\n";
+      return 2;
+    }
+    return ft::mergeBatch(c.merge);
+  }
+  if (c.options.runs == 0 || c.options.out_dir.empty()) {
+    std::cerr << "fieldtrack batch: --runs N and --out DIR are required (or --merge DIR)\n";
+    return 2;
+  }
+  // Every run loads the plug-ins this process loaded.
+  for (const ft::LoadedPlugin& p : ft::loadedPlugins()) c.options.plugins.push_back(p.path);
+  return ft::runBatch(resolveScenario(c.scenario), c.options);
+}
+
+struct TuneCommand {
+  CLI::App* app = nullptr;
+  ScenarioArgs scenario;
+  int seeds = 5, rounds = 10;
+};
+
+void add(CLI::App& root, TuneCommand& c) {
+  c.app = root.add_subcommand(
+      "tune",
+      "tune the gains a controller registers (--set controller=NAME) by coordinate search");
+  addScenarioOptions(c.app, c.scenario);
+  c.app->add_option("--seeds", c.seeds, "seeds per evaluation (median)")
+      ->check(CLI::Range(1, 1000));
+  c.app->add_option("--rounds", c.rounds, "at most this many sweeps over the gains")
+      ->check(CLI::Range(1, 100));
+}
+
+int execute(const TuneCommand& c) {
+  const ft::Scenario sc = resolveScenario(c.scenario);
+  const ft::TuneResult t = ft::tuneController(sc, c.seeds, c.rounds);
+  std::printf("tuning %s over %d seeds: %.4f m -> %.4f m in %d evaluations\n",
+              sc.getString("controller").c_str(), c.seeds, t.initial_objective_m, t.objective_m,
+              t.evaluations);
+  for (const std::string& l : t.log) std::printf("  %s\n", l.c_str());
+  for (const auto& [k, v] : t.gains) std::printf("  --set %s=%g\n", k.c_str(), v);
+  return 0;
+}
+
+/// Every subcommand of the command line.
+struct Commands {
+  RunCommand run;
+  BenchCommand bench;
+  ListCommand keys, components;
+  DirCommand figures, video;
+  BatchCommand batch;
+  TuneCommand tune;
+
+  explicit Commands(CLI::App& root) {
+    add(root, run);
+    add(root, bench);
+    add(root, keys, components);
+    add(root, figures, video);
+    add(root, batch);
+    add(root, tune);
+  }
+
+  /// Loads the plug-ins the chosen subcommand names, before any scenario is made.
+  void loadPlugins() const {
+    for (const std::vector<std::string>* list :
+         {&run.scenario.plugins, &bench.scenario.plugins, &tune.scenario.plugins,
+          &batch.scenario.plugins, &keys.plugins, &components.plugins}) {
+      for (const std::string& p : *list) ft::loadPlugin(p);
+    }
+  }
+
+  int execute() {
+    if (*run.app) return ::execute(run);
+    if (*bench.app) return ::execute(bench);
+    if (*tune.app) return ::execute(tune);
+    if (*batch.app) return ::execute(batch);
+    if (*figures.app) return executeFigures(figures);
+    if (*video.app) {
+      makeVideo(video.dir, video.video);
+      return 0;
+    }
+    if (*keys.app) std::cout << ft::Scenario::keysTable();
+    if (*components.app) std::cout << ft::componentsTable();
+    return 0;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"fieldtrack: MHE and NMPC path tracking of a tractor under wheel slip"};
   app.require_subcommand(1);
   app.set_version_flag("--version", ft::versionString());
-
-  ScenarioArgs run_args;
-  std::string out_dir;
-  bool figures = false, video = false;
-  CLI::App* run = app.add_subcommand("run", "run one closed-loop scenario into a run directory");
-  addScenarioOptions(run, run_args);
-  run->add_option("--out", out_dir, "run directory to write")->required();
-  run->add_flag("--figures", figures, "also write the paper's figures into DIR/figures");
-  run->add_flag("--video", video, "also write the video into DIR/video.mp4 (from the record)");
-  VideoArgs run_video;
-
-  ScenarioArgs bench_args;
-  bool bench_json = false;
-  int bench_samples = 1000;
-  CLI::App* bench = app.add_subcommand("bench", "solver phase timings on the paper's problem");
-  addScenarioOptions(bench, bench_args);
-  bench->add_flag("--json", bench_json, "print one JSON object");
-  bench->add_option("--samples", bench_samples, "closed-loop samples to time (at least)")
-      ->check(CLI::Range(1, 10000000));
-
-  std::vector<std::string> keys_plugins, components_plugins;
-  CLI::App* keys = app.add_subcommand("keys", "list every scenario key");
-  addPluginOption(keys, keys_plugins);
-  CLI::App* components = app.add_subcommand(
-      "components", "list the registered plants, estimators, controllers, references and soils");
-  addPluginOption(components, components_plugins);
-
-  std::string figures_dir;
-  CLI::App* figures_cmd = app.add_subcommand(
-      "figures", "re-render the figures of a recorded run or batch from its files");
-  figures_cmd->add_option("dir", figures_dir, "run directory")->required();
-
-  std::string video_dir;
-  VideoArgs video_args;
-  CLI::App* video_cmd = app.add_subcommand(
-      "video", "render the video of a recorded run (DIR/video.mp4) from its files");
-  video_cmd->add_option("dir", video_dir, "run directory")->required();
-  addVideoOptions(video_cmd, video_args);
-
-  ScenarioArgs batch_args;
-  ft::BatchOptions batch_options;
-  std::string batch_merge;
-  CLI::App* batch = app.add_subcommand(
-      "batch",
-      "many runs of a scenario in parallel, each replayable from its run directory, summarized "
-      "over seeds; --merge DIR summarizes the shards written into DIR");
-  addScenarioOptions(batch, batch_args);
-  batch
-      ->add_option("--runs", batch_options.runs,
-                   "number of seeds; every alternative of --vary runs on every seed")
-      ->check(CLI::Range(1, 10000000));
-  batch->add_option("--jobs", batch_options.jobs, "runs at a time (default: the available cores)")
-      ->check(CLI::Range(1, 4096));
-  batch
-      ->add_option("--vary", batch_options.vary,
-                   "key=uniform(a,b) | normal(m,s) (truncated to the key's range) | "
-                   "choice(v1,v2,...) drawn per seed, or key=v1,v2,... alternatives crossed with "
-                   "the seeds (k1+k2=v1+w1,v2+w2 sets keys together); repeatable")
-      ->allow_extra_args(false);
-  batch->add_option("--shard", batch_options.shard,
-                    "run only the I-th of N slices of the runs, I/N (1-based), into --out");
-  batch->add_option("--out", batch_options.out_dir, "batch directory to write (and resume)");
-  batch->add_option("--merge", batch_merge,
-                    "write batch.csv and batch_summary.json from the runs in this batch directory");
-
-  ScenarioArgs tune_args;
-  int tune_seeds = 5, tune_rounds = 10;
-  CLI::App* tune = app.add_subcommand(
-      "tune",
-      "tune the gains of a baseline (--set controller=pure_pursuit|stanley) by coordinate search");
-  addScenarioOptions(tune, tune_args);
-  tune->add_option("--seeds", tune_seeds, "seeds per evaluation (median)")
-      ->check(CLI::Range(1, 1000));
-  tune->add_option("--rounds", tune_rounds, "at most this many sweeps over the gains")
-      ->check(CLI::Range(1, 100));
-
+  Commands commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-
   try {
-    for (const std::vector<std::string>* list :
-         {&run_args.plugins, &bench_args.plugins, &tune_args.plugins, &batch_args.plugins,
-          &keys_plugins, &components_plugins}) {
-      for (const std::string& p : *list) ft::loadPlugin(p);
-    }
-    batch_options.plugins.clear();
-    for (const ft::LoadedPlugin& p : ft::loadedPlugins()) batch_options.plugins.push_back(p.path);
-    if (*run) {
-      const ft::Scenario sc = resolveScenario(run_args);
-      const ft::RunResult r = ft::runScenario(sc);
-      ft::writeRunDirectory(out_dir, sc, r);
-      if (figures) ft::writeRunFigures(out_dir);
-      std::cout << ft::runReport(sc, r) << "wrote " << out_dir << "\n";
-      // The video is rendered after the closed loop, from the files just written.
-      if (video) makeVideo(out_dir, run_video);
-      return 0;
-    }
-    if (*bench) {
-      const ft::Scenario sc = resolveScenario(bench_args);
-      const auto j = ft::benchPhases(sc, bench_samples);
-      if (bench_json) {
-        std::cout << j.dump(2) << "\n";
-      } else {
-        std::cout << ft::benchReport(j);
-      }
-      return 0;
-    }
-    if (*tune) {
-      const ft::Scenario sc = resolveScenario(tune_args);
-      const ft::TuneResult t = ft::tuneController(sc, tune_seeds, tune_rounds);
-      std::printf("tuning %s over %d seeds: %.4f m -> %.4f m in %d evaluations\n",
-                  sc.getString("controller").c_str(), tune_seeds, t.initial_objective_m,
-                  t.objective_m, t.evaluations);
-      for (const std::string& l : t.log) std::printf("  %s\n", l.c_str());
-      for (const auto& [k, v] : t.gains) std::printf("  --set %s=%g\n", k.c_str(), v);
-      return 0;
-    }
-    if (*batch) {
-      if (!batch_merge.empty()) {
-        if (batch->count("--runs") + batch->count("--out") + batch->count("--vary") +
-                batch->count("--shard") + batch->count("--set") + batch->count("--preset") +
-                batch->count("--seed") + batch->count("scenario") >
-            0) {
-          std::cerr << "fieldtrack batch: --merge DIR takes no other options (the batch's own "
-                       "are in DIR/batch_manifest.json)\n";
-          return 2;
-        }
-        return ft::mergeBatch(batch_merge);
-      }
-      if (batch_options.runs == 0 || batch_options.out_dir.empty()) {
-        std::cerr << "fieldtrack batch: --runs N and --out DIR are required (or --merge DIR)\n";
-        return 2;
-      }
-      return ft::runBatch(resolveScenario(batch_args), batch_options);
-    }
-    if (*figures_cmd) {
-      if (std::filesystem::exists(std::filesystem::path(figures_dir) / "batch.csv")) {
-        ft::writeBatchFigures(figures_dir);
-      } else {
-        ft::writeRunFigures(figures_dir);
-      }
-      std::cout << "wrote " << figures_dir << "/figures\n";
-      return 0;
-    }
-    if (*video_cmd) {
-      makeVideo(video_dir, video_args);
-      return 0;
-    }
-    if (*keys) {
-      std::cout << ft::Scenario::keysTable();
-      return 0;
-    }
-    if (*components) {
-      std::cout << ft::componentsTable();
-      return 0;
-    }
+    commands.loadPlugins();
+    return commands.execute();
   } catch (const ft::PluginError& e) {
     std::cerr << "fieldtrack: error: " << e.what() << "\n";
     return 2;
@@ -261,5 +327,4 @@ int main(int argc, char** argv) {
     std::cerr << "fieldtrack: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }

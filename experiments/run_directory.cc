@@ -3,9 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <stdexcept>
 
+#include "engine/file_io.h"
 #include "experiments/plugin.h"
 #include "terrain/terrain.h"
 
@@ -52,16 +51,6 @@ std::vector<double> column(const std::vector<SampleRecord>& v, double PhaseTimes
   out.reserve(v.size());
   for (const SampleRecord& r : v) out.push_back(r.times.*field);
   return out;
-}
-
-void writeFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
 }
 
 Json trackingJson(const Scenario& sc, const RunMetrics& m) {
@@ -234,11 +223,14 @@ void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResu
   const fs::path d(dir);
   fs::create_directories(d);
   fs::remove(d / "summary.json");
-  writeFileAtomically(d / "samples.csv", samplesCsv(r));
-  writeFileAtomically(d / "timing.csv", timingCsv(r));
-  writeFileAtomically(d / "scenario.yaml", sc.toYaml(versionString() + "\nterrain generator " +
-                                                     Terrain::generatorVersion()));
-  writeFileAtomically(d / "summary.json", summaryJson(sc, r).dump(2) + "\n");
+  writeFileAtomically((d / "samples.csv").string(), samplesCsv(r));
+  writeFileAtomically((d / "timing.csv").string(), timingCsv(r));
+  std::string header = versionString() + "\nterrain generator " + Terrain::generatorVersion();
+  for (const LoadedPlugin& p : loadedPlugins()) {
+    header += "\nplug-in " + p.path + " (replay with --plugin " + p.path + ")";
+  }
+  writeFileAtomically((d / "scenario.yaml").string(), sc.toYaml(header));
+  writeFileAtomically((d / "summary.json").string(), summaryJson(sc, r).dump(2) + "\n");
 }
 
 }  // namespace ft
