@@ -77,7 +77,8 @@ struct MheOptions {
   /// the Gauss–Newton step. 100 damps p where the window hardly observes it (entering a turn,
   /// mu's Hessian ~ 4) and barely where it does (in a turn ~ 1e3): the counter-measure to the
   /// heuristic the paper's Sec. 7 proposes. Right where the plant is the model (the kinematic
-  /// plant); for the Bullet tractor the scenario uses 1e5 (see mhe.param_damping).
+  /// plant, the `kinematic` preset); the scenario default for the Bullet tractor is 1e5 (see
+  /// mhe.param_damping).
   double levenberg_marquardt_params = 100.0;
   double mu_heuristic_angle_rad = 10.0 * M_PI / 180.0;  ///< |delta| counted as a turn [rad]
   int mu_heuristic_min_count = 2;     ///< turns needed to leave mu's weight alone [-]

@@ -94,16 +94,6 @@ MheOptions mheOptionsFrom(const ScenarioReader& sc) {
   o.param_min = sc.getDouble("mhe.param_min");
   o.param_max = sc.getDouble("mhe.param_max");
   o.levenberg_marquardt_params = sc.getDouble("mhe.param_damping");
-  if (o.levenberg_marquardt_params < 0.0) {
-    // By plant. On the Bullet tractor the window's p otherwise follows what the kinematic model
-    // cannot explain (the antenna swaying 7.5 cm RMS on the roll bar over bumps, yaw kicks), and a
-    // dip of mu to 0.3 on a strip triples the NMPC's steering gain and sets it weaving. Paper
-    // scenario, 8 seeds, median strip mean: 0.28 m with 100, 0.19 m with 1e4, 0.17 m with 1e5.
-    // kappa, observed with a Hessian of 1e5-1e6 on a strip, still follows within seconds. On the
-    // kinematic plant the model is exact and the damping only slows convergence (strip median
-    // 0.062 m with 100, 0.081 m with 1e5).
-    o.levenberg_marquardt_params = sc.getString("plant") == "bullet" ? 1e5 : 100.0;
-  }
   o.mu_heuristic_factor = sc.getDouble("mhe.mu_heuristic_factor");
   o.max_qp_iterations = static_cast<int>(sc.getInt("mhe.max_qp_iterations"));
   for (const char* key : {"sensors.gps.sigma_m", "sensors.steer_angle.sigma_rad",
@@ -120,6 +110,13 @@ MheOptions mheOptionsFrom(const ScenarioReader& sc) {
   return o;
 }
 
+// mhe.param_damping. On the Bullet tractor the window's p otherwise follows what the kinematic
+// model cannot explain (the antenna swaying 7.5 cm RMS on the roll bar over bumps, yaw kicks), and
+// a dip of mu to 0.3 on a strip triples the NMPC's steering gain and sets it weaving. Paper
+// scenario, 8 seeds, median strip mean: 0.28 m with 100, 0.19 m with 1e4, 0.17 m with 1e5. kappa,
+// observed with a Hessian of 1e5-1e6 on a strip, still follows within seconds. On the kinematic
+// plant the model is exact and the damping only slows convergence (strip median 0.062 m with 100,
+// 0.081 m with 1e5), hence the kinematic preset's 100.
 EstimatorComponent mheComponent() {
   using namespace keys;
   EstimatorComponent c;
@@ -130,7 +127,7 @@ EstimatorComponent mheComponent() {
     integer("mhe.horizon", 15, closed(2, 60), "MHE window M in sample intervals (16 nodes, 3 s at the paper's Ts)"),
     real("mhe.param_min", "", 0.2, closed(0.01, 0.99), "lower bound p_min of κ and μ in the MHE; below it the tractor is stuck or a sensor failed, not slipping"),
     real("mhe.param_max", "", 1.0, closed(1, 3), "upper bound of κ and μ in the MHE; 1 is the paper's geometric bound (no slip)"),
-    real("mhe.param_damping", "", -1.0, closed(-1, 1e9), "Levenberg-Marquardt damping on the MHE's κ, μ steps, a random walk of 1/sqrt(damping) per sample; -1 = by plant: 100 on the kinematic plant (the MHE's own model), 1e5 on the Bullet tractor"),
+    real("mhe.param_damping", "", 1e5, closed(0, 1e9), "Levenberg-Marquardt damping on the MHE's κ, μ steps, a random walk of 1/sqrt(damping) per sample; 1e5 holds μ still against the Bullet tractor's bumps, the kinematic preset's 100 suits the exact model"),
     real("mhe.mu_heuristic_factor", "", 10.0, closed(1, 1000), "factor on μ's arrival weight when fewer than two steering readings exceed 10 deg (Sec. 6)"),
     integer("mhe.max_qp_iterations", 50, closed(1, 10000), "iteration limit of the MHE's QP solver in one sample"),
   };

@@ -186,6 +186,7 @@ const std::vector<Preset>& scenarioPresets() {
       {"dry", "the paper's settings on dry grass", {{"soil", "dry"}}},
       {"mud", "the paper's settings in mud, with four-wheel drive (rear drive alone digs in)", {{"soil", "mud"}, {"vehicle.four_wheel_drive", "true"}}},
       {"hard", "the paper's settings on the hard test surface", {{"soil", "hard"}}},
+      {"kinematic", "the paper's kinematic model as the plant, the MHE damped for an exact model", {{"plant", "kinematic"}, {"mhe.param_damping", "100"}}},
   };
   return presets;
 }

@@ -1,4 +1,4 @@
-// Issue 2's closed-loop statements: the paper's NMPC on the kinematic plant with the true state.
+// The closed-loop statements of the paper's NMPC on the kinematic plant with the true state.
 #include <gtest/gtest.h>
 
 #include <filesystem>

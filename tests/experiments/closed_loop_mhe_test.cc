@@ -1,4 +1,4 @@
-// Issue 3's closed-loop statements: MHE-NMPC on the kinematic plant with true slip kappa = 0.9,
+// The closed-loop statements of the paper's MHE-NMPC on the kinematic plant with true slip kappa = 0.9,
 // mu = 0.8 and the paper's sensor noise, over 10 seeds.
 #include <gtest/gtest.h>
 
@@ -12,8 +12,7 @@ namespace {
 constexpr int kSeeds = 10;
 
 Scenario paperSlip(int seed, bool fixed_params) {
-  Scenario sc = Scenario::defaults();
-  sc.set("plant", "kinematic", "test");
+  Scenario sc = Scenario::fromPreset("kinematic");
   sc.set("estimator", "mhe", "test");
   sc.set("kinematic.kappa", "0.9", "test");
   sc.set("kinematic.mu", "0.8", "test");

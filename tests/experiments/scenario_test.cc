@@ -375,9 +375,9 @@ TEST_F(ScenarioFiles, KeyGivenTwiceIsAnError) {
 
 TEST_F(ScenarioFiles, UnknownPresetListsTheValidOnes) {
   EXPECT_EQ(errorOf([] { Scenario::fromPreset("wet"); }),
-            "unknown preset 'wet'; valid presets: paper, dry, mud, hard");
+            "unknown preset 'wet'; valid presets: paper, dry, mud, hard, kinematic");
   EXPECT_EQ(yamlError("preset: wet\n"),
-            scenarioPath() + ":1:9: unknown preset 'wet'; valid presets: paper, dry, mud, hard");
+            scenarioPath() + ":1:9: unknown preset 'wet'; valid presets: paper, dry, mud, hard, kinematic");
 }
 
 TEST_F(ScenarioFiles, FailedMergeLeavesTheScenarioUnchanged) {
