@@ -43,3 +43,5 @@ target_compile_definitions(plugin_test PRIVATE
 set_target_properties(plugin_test PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_not_a_plugin)
 ft_add_test(registry_test SOURCES registry_test.cc LIBS ft_experiments)
+ft_add_test(outputs_doc_test SOURCES outputs_doc_test.cc LIBS ft_experiments)
+target_compile_definitions(outputs_doc_test PRIVATE FIELDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
