@@ -20,6 +20,7 @@
 #include "experiments/batch_plan.h"
 #include "experiments/batch_progress.h"
 #include "experiments/batch_summary.h"
+#include "experiments/plugin.h"
 #include "experiments/process_pool.h"
 #include "experiments/run.h"
 
@@ -55,6 +56,10 @@ Json manifestJson(const BatchPlan& plan) {
   Json scenario = Json::object();
   for (const KeySpec& k : scenarioKeys()) scenario[k.name] = plan.base().text(k.name);
   j["scenario"] = scenario;
+  // The plug-ins whose components and keys the scenario may use; a merge loads them again.
+  Json plugins = Json::array();
+  for (const LoadedPlugin& p : loadedPlugins()) plugins.push_back(p.path);
+  j["plugins"] = plugins;
   return j;
 }
 
@@ -118,6 +123,11 @@ BatchPlan planFromManifest(const fs::path& dir) {
                         "no batch manifest: is " + dir.string() + " a batch directory?");
   }
   const Json j = readJsonFile(path);
+  if (j.contains("plugins") && j["plugins"].is_array()) {
+    for (const Json& p : j["plugins"]) {
+      if (p.is_string()) loadPlugin(p.get<std::string>());
+    }
+  }
   try {
     Scenario sc = Scenario::defaults();
     for (const auto& [key, value] : j.at("scenario").items()) {

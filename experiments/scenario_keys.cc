@@ -24,9 +24,9 @@ using namespace keys;
 std::vector<KeySpec> loopKeys() {
   // clang-format off
   return {
-    choice("plant", plantRegistry().names(), "bullet", "simulated tractor: the kinematic slip model of Eq. 1, or the Bullet tractor with tire-soil forces"),
-    choice("estimator", estimatorRegistry().names(), "mhe", "state and slip estimator: ground truth passed through, the MHE of Sec. 3, or the EKF baseline"),
-    choice("controller", controllerRegistry().names(), "nmpc", "path-tracking controller: the NMPC of Sec. 4, the pure-pursuit or Stanley baseline, or the LQR"),
+    choice("plant", plantRegistry().names(), "bullet", "simulated tractor (`fieldtrack components` describes each)"),
+    choice("estimator", estimatorRegistry().names(), "mhe", "state and slip estimator (`fieldtrack components` describes each)"),
+    choice("controller", controllerRegistry().names(), "nmpc", "path-tracking controller (`fieldtrack components` describes each)"),
     integer("seed", 1, atLeast(0), "run seed; every random stream (sensor noise, terrain) is derived from it"),
     real("duration_s", "s", 0.0, closed(0, 3600), "simulated time; 0 = the reference's duration"),
     choice("soil", soilRegistry().names(), "wet", "soil of the field: dry grass, wet grass (the paper's), mud, or the hard test surface"),

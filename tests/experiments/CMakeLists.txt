@@ -17,8 +17,9 @@ add_dependencies(batch_test fieldtrack)
 ft_add_test(batch_slurm_test SOURCES batch_slurm_test.cc batch_test_support.cc
             LIBS nlohmann_json::nlohmann_json LABELS slurm)
 target_compile_definitions(batch_slurm_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>"
+                           HOLD_PLUGIN="$<TARGET_FILE:test_hold_plugin>"
                            FIELDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(batch_slurm_test fieldtrack)
+add_dependencies(batch_slurm_test fieldtrack test_hold_plugin)
 ft_add_test(closed_loop_mhe_test SOURCES closed_loop_mhe_test.cc LIBS ft_experiments
             LABELS accuracy)
 ft_add_test(closed_loop_bullet_test SOURCES closed_loop_bullet_test.cc LIBS ft_experiments

@@ -237,8 +237,10 @@ TEST(BatchSlurm, JobArrayAndMergeEqualTheLocalBatch) {
   const std::string failure = slurm.start();
   ASSERT_EQ(failure, "") << failure;
 
-  const std::string batch_args =
-      "--runs 3 --vary controller=nmpc,pure_pursuit --seed 12 --set duration_s=20";
+  // A plug-in's controller among the alternatives: every task and the merge load it.
+  const std::string batch_args = std::string("--plugin ") + HOLD_PLUGIN +
+                                 " --runs 3 --vary controller=nmpc,pure_pursuit,test_hold --seed 12"
+                                 " --set duration_s=20";
   const auto submitted =
       shell(std::string(FIELDTRACK_SOURCE_DIR) + "/experiments/slurm/submit_batch.sh --parsable " +
             "--shards 2 --fieldtrack " + FIELDTRACK_EXE + " -- " + batch_args + " --out " +
@@ -268,6 +270,7 @@ TEST(BatchSlurm, JobArrayAndMergeEqualTheLocalBatch) {
   const fs::path cluster = root / "cluster";
   ASSERT_TRUE(fs::exists(cluster / "batch_summary.json"))
       << readFile(cluster / "slurm" / "merge.out");
+  EXPECT_NE(readFile(cluster / "batch.csv").find("test_hold"), std::string::npos);
   EXPECT_EQ(testing::csvWithoutRealtimeFactor(readFile(cluster / "batch.csv")),
             testing::csvWithoutRealtimeFactor(readFile(root / "local" / "batch.csv")));
   EXPECT_EQ(testing::summaryWithoutTimings(readFile(cluster / "batch_summary.json")),
