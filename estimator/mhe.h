@@ -79,7 +79,7 @@ struct MheOptions {
   /// heuristic the paper's Sec. 7 proposes. Right where the plant is the model (the kinematic
   /// plant); for the Bullet tractor the scenario uses 1e5 (see mhe.param_damping).
   double levenberg_marquardt_params = 100.0;
-  double mu_heuristic_angle_rad = 10.0 * M_PI / 180.0;  ///< |delta| counted as a turn [rad]
+  double mu_heuristic_angle_rad = kMuMinSteerAngle_rad;  ///< |delta| counted as a turn [rad]
   int mu_heuristic_min_count = 2;     ///< turns needed to leave mu's weight alone [-]
   double mu_heuristic_factor = 10.0;  ///< weight factor on mu without turns [-]
   /// Floor on mu's arrival weight without turns [1]: 100 = a prior sigma of at most 0.1.

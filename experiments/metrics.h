@@ -9,6 +9,7 @@
 
 #include "controller/reference.h"
 #include "engine/recorder.h"
+#include "vehicle/kinematic_model.h"
 
 namespace ft {
 
@@ -64,8 +65,8 @@ struct MetricsOptions {
   double param_max = 1.0;  ///< upper physical bound of kappa, mu
   double steer_angle_max_rad = 35.0 * M_PI / 180.0;
   double steer_rate_max_radps = 35.0 * M_PI / 180.0;
-  double mu_min_steer_rad = 10.0 * M_PI / 180.0;  ///< mu is scored only where |delta| exceeds this
-  double kappa_min_speed_mps = 0.2;               ///< kappa_mean counts only while u1 exceeds this
+  double mu_min_steer_rad = kMuMinSteerAngle_rad;  ///< mu scored only where |delta| > this [rad]
+  double kappa_min_speed_mps = 0.2;                ///< kappa_mean counts only while u1 exceeds this
   double cross_track_window_m = 5.0;  ///< nearest-point search window around the progress
   /// Window of the smoothed true kappa that kappa_mae_strips_window compares with: the MHE's
   /// window (M Ts), over which it estimates one kappa [s].

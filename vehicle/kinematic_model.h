@@ -9,9 +9,16 @@
 //   beta' = kappa u1 tan(mu delta) / l     delta' = u2     kappa' = mu' = 0
 //   h(x, u) = (x - d cos(beta), y - d sin(beta), delta, u1, u2)
 
+#include <cmath>
+
 #include "engine/types.h"
 
 namespace ft {
+
+/// The steering angle beyond which the steering slip factor mu shows in the motion: only while
+/// |delta| exceeds it is mu counted as observed — in the plant's truth, the MHE's turn count
+/// (Sec. 6) and the metrics' mu error [rad] (10 deg).
+inline constexpr double kMuMinSteerAngle_rad = 10.0 * M_PI / 180.0;
 
 /// Jacobian types, named after what they relate (J_a_b = d a / d b).
 using MatZZ = Eigen::Matrix<double, kNz, kNz>;
