@@ -73,12 +73,12 @@ KinematicPlantOptions kinematicPlantOptionsFrom(const Scenario& sc) {
   o.wheelbase_m = sc.getDouble("vehicle.wheelbase_m");
   o.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
   o.sensors.noise = sc.getBool("sensors.noise");
-  o.sensors.gps_sigma_m = sc.getDouble("sensors.gps.sigma_m");
+  o.sensors.gps.sigma_m = sc.getDouble("sensors.gps.sigma_m");
   o.sensors.steer_angle_sigma_rad = sc.getDouble("sensors.steer_angle.sigma_rad");
   o.sensors.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
   o.sensors.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");
-  o.sensors.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
-  o.sensors.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
+  o.sensors.gps.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
+  o.sensors.gps.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
   o.sensors.steer_angle_fault = sensorFaultFrom(sc, "steer_angle", "bias_rad");
   o.sensors.wheel_speed_fault = sensorFaultFrom(sc, "wheel_speed", "bias_mps");
   o.sensors.steer_rate_fault = sensorFaultFrom(sc, "steer_rate", "bias_radps");

@@ -4,6 +4,7 @@ add_library(ft_vehicle
   actuators.cc
   bullet_tractor.cc
   gps_sensor.cc
+  sensor_suite.cc
   tire_soil.cc
   wheel.cc
 )

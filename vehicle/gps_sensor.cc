@@ -10,10 +10,11 @@ double exponential(RandomStream& rng, double mean) { return -mean * std::log(1.0
 
 }  // namespace
 
-GpsSensor::GpsSensor(const GpsErrorOptions& options, bool noise, std::uint64_t seed)
+GpsSensor::GpsSensor(const GpsErrorOptions& options, bool noise, std::uint64_t seed,
+                     std::string_view core_stream)
     : options_(options),
       noise_(noise),
-      core_rng_(seed, "sensors.gps.core"),
+      core_rng_(seed, core_stream),
       tail_rng_(seed, "sensors.gps.tail"),
       multipath_rng_(seed, "sensors.gps.multipath"),
       float_rng_(seed, "sensors.gps.float"),

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <string_view>
 
 #include "engine/random.h"
 
@@ -39,7 +40,10 @@ struct GpsFix {
 
 class GpsSensor {
  public:
-  GpsSensor(const GpsErrorOptions& options, bool noise, std::uint64_t seed);
+  /// @param core_stream name of the Gaussian core's random stream (the other streams are
+  ///        "sensors.gps.tail", ".multipath", ".float" and ".dropout")
+  GpsSensor(const GpsErrorOptions& options, bool noise, std::uint64_t seed,
+            std::string_view core_stream = "sensors.gps.core");
 
   /// The fix at t_s for the true antenna position, dt_s after the previous fix.
   GpsFix measure(const Eigen::Vector2d& p_true_m, double t_s, double dt_s);

@@ -2,18 +2,21 @@
 
 namespace ft {
 
+SensorSuiteOptions paperSensors() {
+  SensorSuiteOptions s;
+  s.gps.tail_probability = 0.0;
+  s.gps.multipath_sigma_m = 0.0;
+  s.gps.float_rate_per_s = 0.0;
+  s.gps.dropout_rate_per_s = 0.0;
+  return s;
+}
+
 KinematicPlant::KinematicPlant(const KinematicPlantOptions& options, const StateVec& x0,
                                std::uint64_t seed)
     : options_(options),
       model_(options.wheelbase_m, options.antenna_offset_m),
       z_(augment(x0, ParamVec(options.kappa, options.mu))),
-      gps_rng_(seed, "sensors.gps"),
-      steer_rng_(seed, "sensors.steer_angle"),
-      wheel_rng_(seed, "sensors.wheel_speed"),
-      rate_rng_(seed, "sensors.steer_rate"),
-      steer_fault_(options.sensors.steer_angle_fault),
-      wheel_fault_(options.sensors.wheel_speed_fault),
-      rate_fault_(options.sensors.steer_rate_fault) {
+      sensors_(options.sensors, seed, "sensors.gps") {
   truth_.x = x0;
   truth_.kappa = options.kappa;
   truth_.mu = options.mu;
@@ -36,7 +39,6 @@ void KinematicPlant::step(double dt_s) {
 }
 
 Measurement KinematicPlant::sample() {
-  const SimpleSensorOptions& s = options_.sensors;
   truth_.t_s = t_s_;
   truth_.x = z_.head<kNx>();
   truth_.u1_mps = int_t_ > 0.0 ? int_u1_ / int_t_ : u_(Ix::u1);
@@ -44,19 +46,13 @@ Measurement KinematicPlant::sample() {
   int_u1_ = int_u2_ = int_t_ = 0.0;
 
   const Vec3 hs = model_.hState(z_);
-  Measurement y;
-  y.t_s = t_s_;
-  // Every stream draws every sample, noisy or not, valid or not, so one option never shifts
-  // another's random numbers.
-  const double nx = gps_rng_.normal(), ny = gps_rng_.normal();
-  const double nd = steer_rng_.normal(), nu1 = wheel_rng_.normal(), nu2 = rate_rng_.normal();
-  const double k = s.noise ? 1.0 : 0.0;
-  y.gps_W_m = Eigen::Vector2d(hs(0) + k * s.gps_sigma_m * nx, hs(1) + k * s.gps_sigma_m * ny);
-  y.gps_valid = !(s.dropout_start_s >= 0.0 && t_s_ >= s.dropout_start_s - 1e-9 &&
-                  t_s_ < s.dropout_start_s + s.dropout_duration_s - 1e-9);
-  y.delta_rad = steer_fault_.read(t_s_, hs(2), k * s.steer_angle_sigma_rad * nd);
-  y.u1_mps = wheel_fault_.read(t_s_, truth_.u1_mps, k * s.wheel_speed_sigma_mps * nu1);
-  y.u2_radps = rate_fault_.read(t_s_, truth_.u2_radps, k * s.steer_rate_sigma_radps * nu2);
+  SensedTruth sensed;
+  sensed.antenna_W_m = Eigen::Vector2d(hs(0), hs(1));
+  sensed.steer_angle_rad = hs(2);
+  sensed.wheel_speed_mps = truth_.u1_mps;
+  sensed.steer_rate_radps = truth_.u2_radps;
+  const Measurement y = sensors_.measure(sensed, t_s_, t_s_ - last_sample_t_s_);
+  last_sample_t_s_ = t_s_;
   return y;
 }
 

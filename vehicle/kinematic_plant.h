@@ -1,40 +1,29 @@
 #pragma once
 // A plant that is the paper's kinematic model itself (Eq. 1) with its own true kappa, mu,
-// integrated by RK4 at the physics rate, with ideal actuators and the paper's Gaussian sensors
-// (Sec. 5): GPS at the antenna, the steering potentiometer, and the realized wheel speed and
-// steering rate averaged over the last sample interval. For fast tests of the estimator and the
-// controller before (and beside) the physical tractor.
+// integrated by RK4 at the physics rate, with ideal actuators and the sensor suite (sensor_suite.h;
+// by default the paper's Gaussian sensors of Sec. 5): GPS at the antenna, the steering
+// potentiometer, and the realized wheel speed and steering rate averaged over the last sample
+// interval. For fast tests of the estimator and the controller before (and beside) the physical
+// tractor. Frame W (x east, y north); SI units.
 
 #include <cstdint>
 
 #include "engine/interfaces.h"
-#include "engine/random.h"
 #include "vehicle/kinematic_model.h"
-#include "vehicle/sensor_fault.h"
+#include "vehicle/sensor_suite.h"
 
 namespace ft {
 
-/// Gaussian sensors of the paper (Sec. 5), an optional GPS dropout, and faults of the actuation
-/// sensors.
-struct SimpleSensorOptions {
-  bool noise = true;          ///< false: noise-free measurements
-  double gps_sigma_m = 0.03;  ///< per axis [m]
-  double steer_angle_sigma_rad = 0.01745;
-  double wheel_speed_sigma_mps = 0.1;
-  double steer_rate_sigma_radps = 0.1;
-  double dropout_start_s = -1.0;               ///< GPS invalid from here (negative: never) [s]
-  double dropout_duration_s = 0.0;             ///< for this long [s]
-  ScalarSensorFaultOptions steer_angle_fault;  ///< potentiometer [rad]
-  ScalarSensorFaultOptions wheel_speed_fault;  ///< [m/s]
-  ScalarSensorFaultOptions steer_rate_fault;   ///< [rad/s]
-};
+/// The paper's sensors (Sec. 5): Gaussian noise only, the GPS without tails, multipath, float
+/// episodes or random dropouts (a scheduled dropout and the faults stay available).
+SensorSuiteOptions paperSensors();
 
 struct KinematicPlantOptions {
-  double kappa = 1.0;  ///< true longitudinal slip factor [-]
-  double mu = 1.0;     ///< true steering slip factor [-]
-  double wheelbase_m = 1.4;
-  double antenna_offset_m = 0.4;
-  SimpleSensorOptions sensors;
+  double kappa = 1.0;                           ///< true longitudinal slip factor [-]
+  double mu = 1.0;                              ///< true steering slip factor [-]
+  double wheelbase_m = 1.4;                     ///< l [m]
+  double antenna_offset_m = 0.4;                ///< GPS antenna behind the rear axle [m]
+  SensorSuiteOptions sensors = paperSensors();  ///< noise and faults [m, rad, m/s, rad/s]
 };
 
 class KinematicPlant final : public Plant {
@@ -53,10 +42,10 @@ class KinematicPlant final : public Plant {
   AugVec z_;
   ControlVec u_ = ControlVec::Zero();
   double t_s_ = 0.0;
+  double last_sample_t_s_ = 0.0;
   // Integrals of the realized controls since the last sample.
   double int_u1_ = 0.0, int_u2_ = 0.0, int_t_ = 0.0;
-  RandomStream gps_rng_, steer_rng_, wheel_rng_, rate_rng_;
-  ScalarSensorFault steer_fault_, wheel_fault_, rate_fault_;
+  SensorSuite sensors_;
   Truth truth_;
 };
 

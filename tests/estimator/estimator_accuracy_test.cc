@@ -108,8 +108,8 @@ TEST(EstimatorAccuracy, ThreeSecondGpsDropoutStaysBoundedAndRecovers) {
     auto plant = slipPlant(0.9, 0.8);
     MheEstimator clean(model, MheOptions{}, false);
     const auto run_clean = test::drive(clean, plant, seed, 45.0, test::weave);
-    plant.sensors.dropout_start_s = kStart;
-    plant.sensors.dropout_duration_s = kLength;
+    plant.sensors.gps.dropout_start_s = kStart;
+    plant.sensors.gps.dropout_duration_s = kLength;
     MheEstimator mhe(model, MheOptions{}, false);
     EkfEstimator ekf(model, EkfOptions{}, false);
     const auto run = test::drive(mhe, plant, seed, 45.0, test::weave);

@@ -103,8 +103,8 @@ long worstAllocations(E& est, int samples, int from) {
   KinematicPlantOptions plant;
   plant.kappa = 0.9;
   plant.mu = 0.8;
-  plant.sensors.dropout_start_s = 8.0;
-  plant.sensors.dropout_duration_s = 3.0;
+  plant.sensors.gps.dropout_start_s = 8.0;
+  plant.sensors.gps.dropout_duration_s = 3.0;
   KinematicPlant p(plant, StateVec(0, 0, 0.3, 0), 9);
   long worst = 0;
   for (int k = 0; k < samples; ++k) {

@@ -7,6 +7,7 @@ ft_add_test(actuators_test SOURCES actuators_test.cc LIBS ft_vehicle)
 ft_add_test(gps_sensor_test SOURCES gps_sensor_test.cc LIBS ft_vehicle)
 ft_add_test(bullet_tractor_test SOURCES bullet_tractor_test.cc LIBS ft_vehicle)
 ft_add_test(sensor_fault_test SOURCES sensor_fault_test.cc LIBS ft_vehicle)
+ft_add_test(sensor_suite_test SOURCES sensor_suite_test.cc LIBS ft_vehicle)
 if(FIELDTRACK_BUILD_BENCHMARKS)
   # Google Benchmark program for the physical tractor at 1 kHz; not registered with CTest.
   find_package(benchmark REQUIRED)

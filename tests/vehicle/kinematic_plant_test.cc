@@ -67,8 +67,8 @@ TEST(KinematicPlant, GpsNoiseHasTheConfiguredSigma) {
 
 TEST(KinematicPlant, DropoutWindowIsFlaggedInvalid) {
   KinematicPlantOptions o;
-  o.sensors.dropout_start_s = 1.0;
-  o.sensors.dropout_duration_s = 3.0;
+  o.sensors.gps.dropout_start_s = 1.0;
+  o.sensors.gps.dropout_duration_s = 3.0;
   KinematicPlant p(o, StateVec(0, 0, 0, 0), 1);
   for (int k = 0; k <= 30; ++k) {
     const Measurement y = p.sample();
