@@ -218,10 +218,10 @@ TractorOptions tractorOptionsFrom(const Scenario& sc) {
   o.steering.lag_s = sc.getDouble("steering.lag_s");
   o.steering.stop_rad = sc.getRadians("steering.stop_deg");
   o.actuation_period_s = sc.getDouble("actuation.period_s");
-  TractorSensorOptions& s = o.sensors;
+  o.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
+  o.antenna_height_m = sc.getDouble("sensors.gps.antenna_height_m");
+  SensorSuiteOptions& s = o.sensors;
   s.noise = sc.getBool("sensors.noise");
-  s.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
-  s.antenna_height_m = sc.getDouble("sensors.gps.antenna_height_m");
   s.steer_angle_sigma_rad = sc.getDouble("sensors.steer_angle.sigma_rad");
   s.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
   s.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");

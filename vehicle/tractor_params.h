@@ -9,8 +9,7 @@
 #include <cmath>
 
 #include "terrain/terrain_collision.h"
-#include "vehicle/gps_sensor.h"
-#include "vehicle/sensor_fault.h"
+#include "vehicle/sensor_suite.h"
 
 namespace ft {
 
@@ -49,7 +48,7 @@ inline TireOptions frontTire() {
 
 /// Drive line: hydrostatic drive to an open rear differential; optional front drive.
 struct DrivelineOptions {
-  bool four_wheel_drive = false;  ///< false: rear-wheel drive
+  bool four_wheel_drive = false;  ///< false: rear-wheel drive [-]
   /// Front lead: front wheels' peripheral speed exceeds the rear's by this share in 4WD [-].
   double front_lead = 0.03;
   double torque_max_nm = 1200.0;  ///< axle torque limit (traction-limited class value) [N m]
@@ -70,28 +69,28 @@ struct SteeringOptions {
 
 /// The towed or mounted implement (inter-row weeder) on the drawbar.
 ///   F_draft = draft_n draft_factor(soil) (1 + c_v v^2) / (1 + c_v v_ref^2),
-/// the speed dependence of ASABE D497's A + C S^2 form, along -x_B, faded in below 0.1 m/s.
+/// the speed dependence of ASABE D497's A + C S^2 form, along -x_B, faded in below v_fade
+/// (implement.h).
 struct ImplementOptions {
-  bool enabled = true;
-  double draft_n = 350.0;            ///< draft on wet grass at the reference speed [N], >= 0
-  double speed_coeff_s2pm2 = 0.1;    ///< c_v [s^2/m^2]
-  double reference_speed_mps = 1.5;  ///< v_ref [m/s]
-  double hitch_behind_rear_axle_m = 0.6;
-  double hitch_height_m = 0.4;  ///< above the ground at rest [m]
+  bool enabled = true;                    ///< false: no implement [-]
+  double draft_n = 350.0;                 ///< draft on wet grass at the reference speed [N], >= 0
+  double speed_coeff_s2pm2 = 0.1;         ///< c_v [s^2/m^2]
+  double reference_speed_mps = 1.5;       ///< v_ref [m/s]
+  double fade_speed_mps = 0.1;            ///< v_fade: the full draft from this speed on [m/s], > 0
+  double hitch_behind_rear_axle_m = 0.6;  ///< [m]
+  double hitch_height_m = 0.4;            ///< above the ground at rest [m]
 };
 
-/// Sensors of the paper (Sec. 5): RTK-GPS on the roll bar and the three actuation sensors.
-struct TractorSensorOptions {
-  bool noise = true;                           ///< false: noise-free measurements
-  double antenna_offset_m = 0.4;               ///< behind the rear axle [m]
-  double antenna_height_m = 2.0;               ///< above the ground at rest [m]
-  GpsErrorOptions gps;                         ///< the GPS error model
-  double steer_angle_sigma_rad = 0.01745;      ///< potentiometer [rad]
-  double wheel_speed_sigma_mps = 0.1;          ///< [m/s]
-  double steer_rate_sigma_radps = 0.1;         ///< [rad/s]
-  ScalarSensorFaultOptions steer_angle_fault;  ///< potentiometer [rad]
-  ScalarSensorFaultOptions wheel_speed_fault;  ///< [m/s]
-  ScalarSensorFaultOptions steer_rate_fault;   ///< [rad/s]
+/// The chassis' collision box (bullet_chassis.h): from behind the rear wheels to ahead of the front
+/// axle, from the clearance to the bonnet; only for when something goes wrong (rolling over, a deep
+/// rut). Heights are over the ground at rest.
+struct ChassisBoxOptions {
+  double behind_rear_axle_m = 0.45;     ///< rear face behind the rear axle [m]
+  double ahead_of_front_axle_m = 0.55;  ///< front face ahead of the front axle [m]
+  double half_width_m = 0.4;            ///< [m], > 0
+  double clearance_m = 0.30;            ///< underside [m]
+  double top_m = 1.3;                   ///< top (bonnet) [m], > clearance_m
+  double friction = 0.6;                ///< Coulomb coefficient of the box on the ground [-]
 };
 
 struct TractorOptions {
@@ -108,12 +107,14 @@ struct TractorOptions {
   double inertia_yaw_kgm2 = 450.0;
   double pivot_above_front_hub_m = 0.10;        ///< front-axle pivot height over the hub line [m]
   double pivot_stop_rad = 10.0 * M_PI / 180.0;  ///< front-axle oscillation stop [rad]
-  TireOptions front = frontTire();
-  TireOptions rear = rearTire();
-  DrivelineOptions driveline;
-  SteeringOptions steering;
-  ImplementOptions implement;
-  TractorSensorOptions sensors;
+  TireOptions front = frontTire();              ///< both front tires [m, N, kg m^2]
+  TireOptions rear = rearTire();                ///< both rear tires [m, N, kg m^2]
+  DrivelineOptions driveline;                   ///< drive line and wheel-speed loop [N m, s]
+  SteeringOptions steering;                     ///< steering servo and stop [rad, s]
+  ImplementOptions implement;                   ///< the implement's draft [N, m, m/s]
+  double antenna_offset_m = 0.4;  ///< GPS antenna behind the rear axle [m] (the paper's)
+  double antenna_height_m = 2.0;  ///< GPS antenna above the ground at rest [m]
+  SensorSuiteOptions sensors;     ///< the sensors' noise and faults (the paper's, Sec. 5)
   // Contact and slip numerics.
   int contact_samples = 7;                    ///< terrain samples along the contact arc [-], >= 1
   double contact_arc_half_angle_rad = 0.45;   ///< arc sampled, each side of the nadir [rad]
@@ -123,9 +124,9 @@ struct TractorOptions {
   double bristle_damping_fade_mps = 0.2;      ///< it fades as 1 / (1 + (V / this)^2) [m/s], > 0
   double rolling_resistance_fade_mps = 0.05;  ///< rolling resistance ~ v / max(|v|, this) [m/s]
   double actuation_period_s = 0.005;          ///< the paper's actuation rate [s]
-  double gravity_mps2 = 9.81;
-  TerrainCollisionOptions collision;  ///< the chassis' ground shape
-  double chassis_clearance_m = 0.30;  ///< underside of the chassis' collision box [m]
+  double gravity_mps2 = 9.81;                 ///< [m/s^2]
+  TerrainCollisionOptions collision;          ///< the chassis' ground shape
+  ChassisBoxOptions chassis_box;              ///< the chassis' collision box
 };
 
 }  // namespace ft

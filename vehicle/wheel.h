@@ -24,6 +24,9 @@
 
 namespace ft {
 
+/// The tractor's wheels, in this order everywhere.
+enum WheelIndex : int { kFL = 0, kFR = 1, kRL = 2, kRR = 3 };
+
 /// The contact envelope of one tire: the arc's sample offsets, precomputed.
 class ContactArc {
  public:

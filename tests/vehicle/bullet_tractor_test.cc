@@ -335,7 +335,7 @@ TEST(BulletTractorTest, SixtySecondsOfFullSteeringSweepsStayFiniteAndPhysical) {
 TEST(BulletTractorTest, AChassisSetIntoTheGroundIsPushedOutOfIt) {
   const Terrain terrain(field(SoilType::kDryGrass, 0.0));
   TractorOptions o = quietTractor(false);
-  o.chassis_clearance_m = -0.03;
+  o.chassis_box.clearance_m = -0.03;
   BulletTractor plant(o, terrain, StateVec(0.0, 0.0, M_PI / 2, 0.0), 7);
   const double start = plant.chassisClearance_m();
   double late_min = 1.0;

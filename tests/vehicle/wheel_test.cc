@@ -5,21 +5,13 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/vehicle/flat_field.h"
+
 namespace ft {
 namespace {
 
-TerrainOptions plainField() {
-  TerrainOptions o;
-  o.size_x_m = 10.0;
-  o.size_y_m = 10.0;
-  o.centre_x_m = 0.0;
-  o.centre_y_m = 0.0;
-  o.bump_rms_m = 0.0;
-  return o;
-}
-
 TEST(WheelTest, EnvelopeIsExactOnFlatGround) {
-  const Terrain t(plainField());
+  const Terrain t(flatField());
   const ContactArc arc(0.41, 7, 0.45, 0.003);
   const ContactArc::Ground g = arc.ground(t, Eigen::Vector3d(0.3, -0.2, 0.4), {1.0, 0.0});
   EXPECT_NEAR(g.nadir_z_m, 0.0, 1e-9);
@@ -29,7 +21,7 @@ TEST(WheelTest, EnvelopeIsExactOnFlatGround) {
 // On an incline a rigid circle touches where its radius is normal to the plane: the hub stands
 // r / cos(theta) above the ground under it, i.e. the nadir ground lies r (1/cos - 1) higher.
 TEST(WheelTest, EnvelopeOnAnInclineMatchesTheRigidCircle) {
-  TerrainOptions o = plainField();
+  TerrainOptions o = flatField();
   o.slope = 0.2;
   const Terrain t(o);
   const double r = 0.41;
@@ -43,7 +35,7 @@ TEST(WheelTest, EnvelopeOnAnInclineMatchesTheRigidCircle) {
 // Bumps shorter than the sampled arc (2 x 0.18 m) are bridged: the envelope rides on their
 // crests, never dipping into the hollows between them, and so varies less than the ground does.
 TEST(WheelTest, EnvelopeBridgesShortBumps) {
-  TerrainOptions o = plainField();
+  TerrainOptions o = flatField();
   o.cell_m = 0.02;
   o.bump_rms_m = 0.01;
   o.wavelength_min_m = 0.2;
