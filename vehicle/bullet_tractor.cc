@@ -151,26 +151,22 @@ void BulletTractor::step(double dt_s) {
 
 BulletTractor::Wrench BulletTractor::synchronize(double dt_s) {
   const double axle_torque_nm = actuation_.advance(dt_s, rearWheelSpeed_mps());
-  std::array<TireContactState, 4> contact;
-  Eigen::Vector3d pivot_W;
-  contacts(dt_s, contact, pivot_W);
-  std::array<WheelStep, 4> steps;
+  const Eigen::Vector3d pivot_W = contacts(dt_s);
   for (int i = 0; i < 4; ++i) {
-    load_n_[i] = contact[i].load_n;
-    deflection_m_[i] = contact[i].deflection_m;
-    steps[i].begin(tires_[i].tire(), options_.slip_speed_eps_mps, wheels_[i], contact[i].wheel,
-                   dt_s);
+    load_n_[i] = contact_[i].load_n;
+    deflection_m_[i] = contact_[i].deflection_m;
+    steps_[i].begin(tires_[i].tire(), options_.slip_speed_eps_mps, wheels_[i], contact_[i].wheel,
+                    dt_s);
   }
   const std::array<double, 4> omega_plus =
-      driveline_.spins_radps(steps, axle_torque_nm, actuation_.brake());
-  Wrench wrench = tireWrench(contact, steps, omega_plus, pivot_W);
+      driveline_.spins_radps(steps_, axle_torque_nm, actuation_.brake());
+  Wrench wrench = tireWrench(omega_plus, pivot_W);
   const ChassisState& c = chassis_->state();
   implement_.addDraft(terrain_, c.p_W, c.R_WB, c.v_W, c.w_W, wrench.force_W, wrench.torque_W);
   return wrench;
 }
 
-void BulletTractor::contacts(double dt_s, std::array<TireContactState, 4>& contact,
-                             Eigen::Vector3d& pivot_W) {
+Eigen::Vector3d BulletTractor::contacts(double dt_s) {
   const ChassisState& c = chassis_->state();
   const Eigen::Matrix3d& R = c.R_WB;
   const Eigen::Vector3d e_x = R.col(0);
@@ -181,7 +177,7 @@ void BulletTractor::contacts(double dt_s, std::array<TireContactState, 4>& conta
   heading[kFL] = R * Eigen::Vector3d(cl, sl, 0.0);
   heading[kFR] = R * Eigen::Vector3d(cr, sr, 0.0);
   heading[kRL] = heading[kRR] = e_x;
-  pivot_W = pivot_.pivot_W(c.p_W, R);
+  const Eigen::Vector3d pivot_W = pivot_.pivot_W(c.p_W, R);
   pivot_.hubs_W(pivot_W, R, hub[kFL], hub[kFR]);
   hub[kRL] = c.p_W + R * geometry_.p_B_rear_left_hub;
   hub[kRR] = c.p_W + R * geometry_.p_B_rear_right_hub;
@@ -201,29 +197,28 @@ void BulletTractor::contacts(double dt_s, std::array<TireContactState, 4>& conta
   front.pivot_rate_radps = pivot_.rate_radps();
   for (int i = 0; i < 4; ++i) {
     const SoilType soil = ground[i].soil;
-    contact[i] =
-        tires_[i].contact(ground[i], terrain_.soilParams(soil), tan_phi_[static_cast<int>(soil)],
-                          hub[i], heading[i], i < kRL ? front : rear, wheels_[i]);
+    tires_[i].contact(ground[i], terrain_.soilParams(soil), tan_phi_[static_cast<int>(soil)],
+                      hub[i], heading[i], i < kRL ? front : rear, wheels_[i], contact_[i]);
   }
+  return pivot_W;
 }
 
-BulletTractor::Wrench BulletTractor::tireWrench(const std::array<TireContactState, 4>& contact,
-                                                const std::array<WheelStep, 4>& steps,
-                                                const std::array<double, 4>& omega_plus,
+BulletTractor::Wrench BulletTractor::tireWrench(const std::array<double, 4>& omega_plus,
                                                 const Eigen::Vector3d& pivot_W) {
   const ChassisState& c = chassis_->state();
   Wrench w;
   Eigen::Vector3d front_force = Eigen::Vector3d::Zero(), front_moment = Eigen::Vector3d::Zero();
   for (int i = 0; i < 4; ++i) {
     double fx, fy;
-    steps[i].end(omega_plus[i], wheels_[i], fx, fy);
-    const Eigen::Vector3d f = contact[i].force_W(fx, fy);
+    steps_[i].end(omega_plus[i], wheels_[i], fx, fy);
+    const TireContactState& contact = contact_[i];
+    const Eigen::Vector3d f = contact.force_W(fx, fy);
     if (i < kRL) {
       front_force += f;
-      front_moment += (contact[i].p_W_contact - pivot_W).cross(f);
+      front_moment += (contact.p_W_contact - pivot_W).cross(f);
     } else {
       w.force_W += f;
-      w.torque_W += (contact[i].p_W_contact - c.p_W).cross(f);
+      w.torque_W += (contact.p_W_contact - c.p_W).cross(f);
     }
   }
   pivot_.passMoment(c.R_WB.col(0), front_moment);

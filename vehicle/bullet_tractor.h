@@ -85,13 +85,11 @@ class BulletTractor final : public Plant {
   Wrench synchronize(double dt_s);
   /// The chassis by dt_s under the wrench, then the truth's interval statistics.
   void advance(const Wrench& wrench, double dt_s);
-  /// The four tire contacts for the chassis as it is, the front axle settled; hubs and headings in
-  /// W.
-  void contacts(double dt_s, std::array<TireContactState, 4>& contact, Eigen::Vector3d& pivot_W);
+  /// The four tire contacts (into contact_) for the chassis as it is, the front axle settled.
+  /// Returns the front axle's pivot in W [m].
+  Eigen::Vector3d contacts(double dt_s);
   /// The wrench of the tires' forces for the spins omega_plus, through the front axle's pivot.
-  Wrench tireWrench(const std::array<TireContactState, 4>& contact,
-                    const std::array<WheelStep, 4>& steps, const std::array<double, 4>& omega_plus,
-                    const Eigen::Vector3d& pivot_W);
+  Wrench tireWrench(const std::array<double, 4>& omega_plus, const Eigen::Vector3d& pivot_W);
   /// Rear wheel speed as the wheel-speed sensor sees it [m/s].
   double rearWheelSpeed_mps() const;
   void accumulate(double dt_s);
@@ -109,6 +107,9 @@ class BulletTractor final : public Plant {
   SensorSuite sensors_;
 
   std::array<WheelState, 4> wheels_{};
+  // Workspace of one tick, kept between ticks only so that it is not built anew on every tick.
+  std::array<TireContactState, 4> contact_;
+  std::array<WheelStep, 4> steps_;
   std::array<double, 4> load_n_{}, deflection_m_{};
 
   double t_s_ = 0.0;

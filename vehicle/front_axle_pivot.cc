@@ -8,8 +8,8 @@ namespace {
 
 // A hub's offset from the pivot, q in B at zero angle, rolled by (c, s) = (cos, sin) phi about
 // x_B and taken to W.
-Eigen::Vector3d rolledOffset_W(const Eigen::Matrix3d& R, const Eigen::Vector3d& q, double c,
-                               double s) {
+inline Eigen::Vector3d rolledOffset_W(const Eigen::Matrix3d& R, const Eigen::Vector3d& q, double c,
+                                      double s) {
   return Eigen::Vector3d(R * Eigen::Vector3d(q.x(), c * q.y() - s * q.z(), s * q.y() + c * q.z()));
 }
 

@@ -19,13 +19,12 @@ ContactArc::Ground TireContact::ground(const Terrain& terrain, const Eigen::Vect
   return arc_.ground(terrain, hub_W, hxy);
 }
 
-TireContactState TireContact::contact(const ContactArc::Ground& ground, const SoilParams& soil,
-                                      double tan_phi, const Eigen::Vector3d& hub_W,
-                                      const Eigen::Vector3d& heading_W,
-                                      const CarrierMotion& carrier, const WheelState& wheel) const {
+void TireContact::contact(const ContactArc::Ground& ground, const SoilParams& soil, double tan_phi,
+                          const Eigen::Vector3d& hub_W, const Eigen::Vector3d& heading_W,
+                          const CarrierMotion& carrier, const WheelState& wheel,
+                          TireContactState& s) const {
   const TireOptions& tire = tire_;
   const Eigen::Vector3d& n = ground.normal_W;
-  TireContactState s;
   s.n_W = n;
   const Eigen::Vector3d v_hub = carrier.velocity_W(hub_W);
   const double defl = (ground.nadir_z_m + tire.radius_m - hub_W.z()) * n.z();
@@ -68,7 +67,6 @@ TireContactState TireContact::contact(const ContactArc::Ground& ground, const So
                    std::min(load / static_load_n_, kMaxDampingLoadRatio) / (1.0 + fade * fade);
   s.rolling_resistance_n = -soil.rolling_resistance * load * c.vx_mps /
                            std::max(std::abs(c.vx_mps), numerics_.rolling_resistance_fade_mps);
-  return s;
 }
 
 double TireContact::springEnergy_j(double deflection_m) const {

@@ -78,11 +78,11 @@ class TireContact {
   /// horizontal projection orients the arc).
   ContactArc::Ground ground(const Terrain& terrain, const Eigen::Vector3d& hub_W,
                             const Eigen::Vector3d& heading_W) const;
-  /// The contact on that ground for the hub at hub_W on the carrier, in the soil (with tan phi
-  /// given), the wheel spinning as in `wheel`.
-  TireContactState contact(const ContactArc::Ground& ground, const SoilParams& soil, double tan_phi,
-                           const Eigen::Vector3d& hub_W, const Eigen::Vector3d& heading_W,
-                           const CarrierMotion& carrier, const WheelState& wheel) const;
+  /// The contact on that ground, into `out` (every field), for the hub at hub_W on the carrier,
+  /// in the soil (with tan phi given), the wheel spinning as in `wheel`.
+  void contact(const ContactArc::Ground& ground, const SoilParams& soil, double tan_phi,
+               const Eigen::Vector3d& hub_W, const Eigen::Vector3d& heading_W,
+               const CarrierMotion& carrier, const WheelState& wheel, TireContactState& out) const;
 
   const TireOptions& tire() const { return tire_; }
   const ContactArc& arc() const { return arc_; }

@@ -22,8 +22,10 @@ TireContactState contactAtHubHeight(const Terrain& t, double hub_z_m) {
   const Eigen::Vector3d hub(1.0, -0.5, hub_z_m), heading = Eigen::Vector3d::UnitX();
   const ContactArc::Ground g = tire.ground(t, hub, heading);
   const SoilParams& soil = t.soilParams(g.soil);
-  return tire.contact(g, soil, std::tan(soil.friction_angle_rad), hub, heading, CarrierMotion{},
-                      WheelState{});
+  TireContactState c;
+  tire.contact(g, soil, std::tan(soil.friction_angle_rad), hub, heading, CarrierMotion{},
+               WheelState{}, c);
+  return c;
 }
 
 TEST(TireContactTest, AtRestOnFlatGroundTheSpringCarriesTheLoad) {
