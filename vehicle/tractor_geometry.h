@@ -13,6 +13,7 @@
 
 #include "vehicle/bullet_chassis.h"
 #include "vehicle/tractor_params.h"
+#include "vehicle/wheel.h"
 
 namespace ft {
 

@@ -13,6 +13,7 @@ ft_add_test(front_axle_pivot_test SOURCES front_axle_pivot_test.cc LIBS ft_vehic
 ft_add_test(implement_test SOURCES implement_test.cc LIBS ft_vehicle)
 ft_add_test(sensor_suite_test SOURCES sensor_suite_test.cc LIBS ft_vehicle)
 ft_add_test(tire_contact_test SOURCES tire_contact_test.cc LIBS ft_vehicle)
+ft_add_test(tractor_geometry_test SOURCES tractor_geometry_test.cc LIBS ft_vehicle)
 if(FIELDTRACK_BUILD_BENCHMARKS)
   # Google Benchmark program for the physical tractor at 1 kHz; not registered with CTest.
   find_package(benchmark REQUIRED)
