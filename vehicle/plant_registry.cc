@@ -25,6 +25,21 @@ ScalarSensorFaultOptions sensorFaultFrom(const ScenarioReader& sc, const std::st
   return f;
 }
 
+/// What both plants' sensor suites take from the scenario: noise, sigmas, the scheduled GPS
+/// dropout and the faults of the three actuation sensors.
+void sensorsFrom(const ScenarioReader& sc, SensorSuiteOptions& s) {
+  s.noise = sc.getBool("sensors.noise");
+  s.gps.sigma_m = sc.getDouble("sensors.gps.sigma_m");
+  s.gps.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
+  s.gps.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
+  s.steer_angle_sigma_rad = sc.getDouble("sensors.steer_angle.sigma_rad");
+  s.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
+  s.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");
+  s.steer_angle_fault = sensorFaultFrom(sc, "steer_angle", "bias_rad");
+  s.wheel_speed_fault = sensorFaultFrom(sc, "wheel_speed", "bias_mps");
+  s.steer_rate_fault = sensorFaultFrom(sc, "steer_rate", "bias_radps");
+}
+
 SoilType soilFrom(const ScenarioReader& sc, const std::string& key) {
   const std::optional<SoilType> t = soilFromName(sc.getString(key));
   if (!t) throw ScenarioError("scenario", key, "unknown soil '" + sc.getString(key) + "'");
@@ -116,16 +131,9 @@ KinematicPlantOptions kinematicPlantOptionsFrom(const ScenarioReader& sc) {
   o.mu = sc.getDouble("kinematic.mu");
   o.wheelbase_m = sc.getDouble("vehicle.wheelbase_m");
   o.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
-  o.sensors.noise = sc.getBool("sensors.noise");
-  o.sensors.gps_sigma_m = sc.getDouble("sensors.gps.sigma_m");
-  o.sensors.steer_angle_sigma_rad = sc.getDouble("sensors.steer_angle.sigma_rad");
-  o.sensors.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
-  o.sensors.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");
-  o.sensors.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
-  o.sensors.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
-  o.sensors.steer_angle_fault = sensorFaultFrom(sc, "steer_angle", "bias_rad");
-  o.sensors.wheel_speed_fault = sensorFaultFrom(sc, "wheel_speed", "bias_mps");
-  o.sensors.steer_rate_fault = sensorFaultFrom(sc, "steer_rate", "bias_radps");
+  // The paper's sensors: Gaussian noise, the scheduled dropout and the faults; the GPS error
+  // model's heavy tail, multipath, float episodes and random dropouts are the tractor's.
+  sensorsFrom(sc, o.sensors);
   return o;
 }
 
@@ -167,18 +175,10 @@ TractorOptions tractorOptionsFrom(const ScenarioReader& sc) {
   o.steering.lag_s = sc.getDouble("steering.lag_s");
   o.steering.stop_rad = sc.getRadians("steering.stop_deg");
   o.actuation_period_s = sc.getDouble("actuation.period_s");
-  TractorSensorOptions& s = o.sensors;
-  s.noise = sc.getBool("sensors.noise");
-  s.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
-  s.antenna_height_m = sc.getDouble("sensors.gps.antenna_height_m");
-  s.steer_angle_sigma_rad = sc.getDouble("sensors.steer_angle.sigma_rad");
-  s.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
-  s.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");
-  s.steer_angle_fault = sensorFaultFrom(sc, "steer_angle", "bias_rad");
-  s.wheel_speed_fault = sensorFaultFrom(sc, "wheel_speed", "bias_mps");
-  s.steer_rate_fault = sensorFaultFrom(sc, "steer_rate", "bias_radps");
-  GpsErrorOptions& g = s.gps;
-  g.sigma_m = sc.getDouble("sensors.gps.sigma_m");
+  o.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
+  o.antenna_height_m = sc.getDouble("sensors.gps.antenna_height_m");
+  sensorsFrom(sc, o.sensors);
+  GpsErrorOptions& g = o.sensors.gps;
   g.tail_probability = sc.getDouble("sensors.gps.tail_probability");
   g.tail_scale = sc.getDouble("sensors.gps.tail_scale");
   g.multipath_sigma_m = sc.getDouble("sensors.gps.multipath_sigma_m");
@@ -188,8 +188,6 @@ TractorOptions tractorOptionsFrom(const ScenarioReader& sc) {
   g.float_sigma_m = sc.getDouble("sensors.gps.float_sigma_m");
   g.dropout_rate_per_s = sc.getDouble("sensors.gps.dropout_rate_per_s");
   g.dropout_duration_mean_s = sc.getDouble("sensors.gps.dropout_mean_s");
-  g.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
-  g.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
   return o;
 }
 
