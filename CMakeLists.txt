@@ -16,7 +16,8 @@ option(FIELDTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FIELDTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Werror)
-# Never -ffast-math: determinism and IEEE semantics are part of the contract (DESIGN.md section 8).
+# Never -ffast-math: determinism and IEEE semantics are part of the contract
+# (docs/design.md, section 10).
 if(FIELDTRACK_NATIVE)
   add_compile_options(-march=native)
 endif()

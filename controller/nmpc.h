@@ -1,7 +1,8 @@
 #pragma once
-// The paper's NMPC (Kraus et al. 2013, Sec. 4.1, Eq. 5; DESIGN.md section 4), solved by one
-// real-time iteration per sample (Sec. 4.2; DESIGN.md section 5): multiple shooting, generalized
-// Gauss–Newton, full condensing, a dense dual active-set QP on the factor from the preparation.
+// The paper's NMPC (Kraus et al. 2013, Sec. 4.1, Eq. 5; docs/design.md, section 5), solved by one
+// real-time iteration per sample (Sec. 4.2; docs/design.md, section 6): multiple shooting,
+// generalized Gauss–Newton, full condensing, a dense dual active-set QP on the factor from
+// the preparation.
 //
 //   min  1/2 ( sum_{i=0}^{N-1} |s_i - m(x_i, u_i)|^2_D + |(x_ref, y_ref)_N - (x, y)_N|^2_E )
 //        + rho s + 1/2 w_s s^2
@@ -13,9 +14,10 @@
 // rho (an L-infinity penalty), so an estimate beyond +-35 deg never makes the QP infeasible while
 // keeping the QP at NU N + 1 variables. The factor 1/2 on the tracking terms (Gauss–Newton's
 // 1/2 |r|^2) leaves the tracking optimum as Eq. 5's; it only sets the scale rho is measured in.
-// Deviation from DESIGN.md section 4, made on purpose: p is embedded like x_0 rather than lagged by
-// one sample. The shooting state is z = (x, p) with p' = 0, so the preparation linearizes at the
-// previous p and the feedback phase takes the new p through the same gradient update as x_0.
+// On purpose, p is embedded like x_0 rather than lagged by one sample (docs/design.md, section 6,
+// and its list of deviations). The shooting state is z = (x, p) with p' = 0, so the preparation
+// linearizes at the previous p and the feedback phase takes the new p through the same gradient
+// update as x_0.
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 #pragma once
-// The geometric baselines of the comparison (DESIGN.md section 7): pure pursuit and Stanley, each
-// steering through the same steering-rate actuator as the NMPC, with a longitudinal controller that
-// tracks the time-based reference, fed by the same estimator (kappa_hat, mu_hat compensate the
+// The geometric baselines of the comparison (docs/design.md, section 7): pure pursuit and Stanley,
+// each steering through the same steering-rate actuator as the NMPC, with a longitudinal controller
+// that tracks the time-based reference, fed by the same estimator (kappa_hat, mu_hat compensate the
 // slip exactly as the NMPC's model does: path curvature = tan(mu delta) / l, ground speed =
 // kappa u1). Both share this class; only the steering law differs.
 //

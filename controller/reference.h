@@ -1,7 +1,7 @@
 #pragma once
 // Reference trajectories: the paper's field pattern (four slightly curved strips joined by headland
-// U-turns, DESIGN.md section 7) and references read from CSV files. A reference is a polyline of
-// points with arc length, time, heading, curvature, speed and a segment label; it answers the
+// U-turns, docs/design.md, section 9) and references read from CSV files. A reference is a polyline
+// of points with arc length, time, heading, curvature, speed and a segment label; it answers the
 // time-based reference at(t) (the NMPC's, Sec. 4.1) and windowed nearest-point queries project()
 // (cross-track error, pure pursuit, Stanley).
 // Frames: world W, x east, y north, z up. Heading is measured from +x towards +y and never wrapped
@@ -31,8 +31,8 @@ struct ReferencePoint {
   Segment segment = Segment::kStrip;
 };
 
-/// The paper scenario's field pattern (DESIGN.md section 7). The defaults are pinned: they are the
-/// scenario, not tuning knobs.
+/// The paper scenario's field pattern (docs/design.md, section 9). The defaults are pinned: they
+/// are the scenario, not tuning knobs.
 struct PaperPatternOptions {
   int strips = 4;                    ///< number of strips [-], >= 1
   double strip_length_m = 45.0;      ///< extent of a strip along y [m], > 0
@@ -75,9 +75,9 @@ struct Projection {
 /// interpolated linearly (heading and curvature included, so they stay continuous).
 class Reference {
  public:
-  /// The paper pattern (DESIGN.md section 7; the paper's Fig. 5). Strip i (i = 0 .. strips-1) lies
-  /// at x = i * strip_spacing_m and runs from y = 0 to y = strip_length_m (north) for even i, back
-  /// (south) for odd i, bent by the lateral bulge
+  /// The paper pattern (docs/design.md, section 9; the paper's Fig. 5). Strip i (i = 0 .. strips-1)
+  /// lies at x = i * strip_spacing_m and runs from y = 0 to y = strip_length_m (north) for even i,
+  /// back (south) for odd i, bent by the lateral bulge
   ///   x = x_i + A sin^4(pi y / L),  A = curve_amplitude_m, L = strip_length_m,
   /// whose offset, slope and curvature are all zero at both strip ends. The first strip starts at
   /// the origin heading north; the turns go right at the top and left at the bottom. Each headland
@@ -86,8 +86,8 @@ class Reference {
   /// t = s / speed_mps. Points on strips are labelled kStrip, the points strictly between the end
   /// of one strip and the start of the next kHeadland.
   /// Pinned defaults: turn arc radius 4.924 m, total length 235.7 m, duration 157.1 s. Steering
-  /// needed (wheelbase l = 1.4 m, DESIGN.md section 2): delta = atan(l kappa) <= 15.9 deg, and
-  /// d(delta)/dt <= l v (1/R) / transition = 1.4 * 1.5 * 0.203 / 3 = 0.142 rad/s = 8.1 deg/s,
+  /// needed (wheelbase l = 1.4 m, docs/design.md, section 3): delta = atan(l kappa) <= 15.9 deg,
+  /// and d(delta)/dt <= l v (1/R) / transition = 1.4 * 1.5 * 0.203 / 3 = 0.142 rad/s = 8.1 deg/s,
   /// under half the 35 deg/s steering-rate limit.
   /// @throws ReferenceError when an option is out of range (the message names it) or the strips
   ///         are too close for the transitions.
@@ -114,7 +114,7 @@ class Reference {
   /// point and its neighbours; curvature is the least-squares slope of heading over arc length
   /// within +-0.5 m of the point (at least one neighbour each side), which smooths over about 1 m
   /// of arc. Points whose curvature radius exceeds strip_min_radius_m are labelled kStrip, all
-  /// others kHeadland (DESIGN.md section 7).
+  /// others kHeadland (docs/design.md, section 9).
   /// @param path               the file; named in every error
   /// @param speed_mps          constant speed for x,y files [m/s], > 0
   /// @param strip_min_radius_m radius above which a point is strip [m], > 0
@@ -148,8 +148,8 @@ class Reference {
   /// All points, in order of arc length (at least 2).
   const std::vector<ReferencePoint>& points() const { return points_; }
 
-  /// Start pose (x, y, heading) of the tractor (DESIGN.md section 7): the first point shifted by
-  /// lateral_offset_m to the left (+) of the initial heading [m], heading rotated by
+  /// Start pose (x, y, heading) of the tractor (docs/design.md, section 9): the first point shifted
+  /// by lateral_offset_m to the left (+) of the initial heading [m], heading rotated by
   /// heading_error_rad [rad].
   Eigen::Vector3d startPose(double lateral_offset_m, double heading_error_rad) const;
 

@@ -1,5 +1,5 @@
 #pragma once
-// The three roles of the lockstep loop (DESIGN.md section 1). The simulator alone decides the
+// The three roles of the lockstep loop (docs/design.md, section 2). The simulator alone decides the
 // order of calls: plant ticks at the physics rate, commands reach the actuators on actuation
 // ticks, and every sample period the sensors sample, the estimator's estimation phase and the
 // controller's feedback phase run, then both preparation phases.
@@ -10,7 +10,7 @@
 
 namespace ft {
 
-/// Solver health of one sample, recorded by the simulator (DESIGN.md section 5).
+/// Solver health of one sample, recorded by the simulator (docs/design.md, section 6).
 struct SolverHealth {
   int qp_status = 0;  ///< 0 optimal; see ocp::QpStatus
   int qp_iterations = 0;

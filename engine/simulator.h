@@ -1,5 +1,5 @@
 #pragma once
-// The lockstep loop (DESIGN.md section 1): integer tick counters so no time drifts; the plant
+// The lockstep loop (docs/design.md, section 2): integer tick counters so no time drifts; the plant
 // ticks at the physics rate; on actuation ticks the latest command whose latency has elapsed
 // reaches the actuators; every sample period: sensors, estimation phase, feedback phase, then the
 // preparation phases, each timed on its own.

@@ -43,7 +43,7 @@ inline AugVec augment(const StateVec& x, const ParamVec& p) {
   return z;
 }
 
-/// Segment label of a sample (DESIGN.md section 7).
+/// Segment label of a sample (docs/design.md, section 9).
 enum class Segment : std::uint8_t { kApproach, kStrip, kHeadland };
 
 inline const char* segmentName(Segment s) {
@@ -65,7 +65,7 @@ struct Command {
   bool brake = false;     ///< lock the wheels (safe stop)
 };
 
-/// One sensor sample at t_s (DESIGN.md section 3 for the time alignment).
+/// One sensor sample at t_s (docs/design.md, section 4 for the time alignment).
 struct Measurement {
   double t_s = 0.0;
   Eigen::Vector2d gps_W_m = Eigen::Vector2d::Zero();  ///< antenna position [m]
@@ -75,7 +75,7 @@ struct Measurement {
   double u2_radps = 0.0;   ///< steering rate over the last interval [rad/s]
 };
 
-/// Ground truth the plant exposes at a sample (DESIGN.md section 6).
+/// Ground truth the plant exposes at a sample (docs/design.md, section 8).
 struct Truth {
   double t_s = 0.0;
   StateVec x = StateVec::Zero();  ///< rear-axle pose and steering angle

@@ -1,7 +1,7 @@
 #pragma once
-// Arrival-cost update of the MHE (Kraus et al. 2013, Sec. 3.1; DESIGN.md section 3): a smoothed
-// EKF update (Robertson & Lee 1996) in the square-root form of Kühl et al. (2011), applied after
-// each MHE step when the window moves on by one node.
+// Arrival-cost update of the MHE (Kraus et al. 2013, Sec. 3.1; docs/design.md, section 4): a
+// smoothed EKF update (Robertson & Lee 1996) in the square-root form of Kühl et al. (2011), applied
+// after each MHE step when the window moves on by one node.
 //
 // With the prior |P_L (z_0 - zbar)|^2 on the old first node (Q = P_L' P_L), the linearization at
 // the solved first node, z_1 ~ X_z z_0 + c and h_s ~ H_z z_0 + e, the roots V_L, W_L of the inverse

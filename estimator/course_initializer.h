@@ -1,7 +1,7 @@
 #pragma once
-// Start-up of an estimator that knows no heading (DESIGN.md section 3): the tractor's heading is
-// taken from the GPS course once the antenna has moved far enough from its first valid fix. Until
-// then the estimators report the GPS position with a guessed heading and p = 1 ("standing").
+// Start-up of an estimator that knows no heading (docs/design.md, section 4): the tractor's heading
+// is taken from the GPS course once the antenna has moved far enough from its first valid fix.
+// Until then the estimators report the GPS position with a guessed heading and p = 1 ("standing").
 // Frames: world x east, y north; headings counter-clockwise from +x. SI units.
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// The EKF baseline (DESIGN.md section 3, issue 3): the paper's kinematic model (Eq. 1) on the state
+// The EKF baseline (docs/design.md, section 7): the paper's kinematic model (Eq. 1) on the state
 // augmented with the slip parameters, z = (x, y, beta, delta, kappa, mu), the same sensors and
 // noise figures as the MHE, and W_update as process noise. The measured wheel speed and steering
 // rate enter as inputs; their sigma enters as process noise through the input Jacobian:
@@ -14,9 +14,9 @@
 // the sign of the steering in the NMPC; the upper end keeps a diverging filter from asking for a
 // fraction of the needed steering. health() marks whenever the raw estimate leaves [p_min, 1].
 //
-// Time alignment (DESIGN.md section 3): the input measured at t_k describes [t_{k-1}, t_k), so the
-// prediction to t_k needs the sample of t_k; prediction and update both run in the estimation
-// phase, and the EKF has no preparation phase (hasPhases() is false).
+// Time alignment (docs/design.md, section 4): the input measured at t_k describes [t_{k-1}, t_k),
+// so the prediction to t_k needs the sample of t_k; prediction and update both run in the
+// estimation phase, and the EKF has no preparation phase (hasPhases() is false).
 
 #include "engine/interfaces.h"
 #include "engine/ocp/rk4_sensitivity.h"

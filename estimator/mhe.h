@@ -1,18 +1,18 @@
 #pragma once
-// The paper's moving horizon estimator (Kraus et al. 2013, Sec. 3.1, Eq. 2; DESIGN.md section 3),
-// solved by one real-time iteration per sample (Sec. 4.2; DESIGN.md section 5): multiple shooting,
-// generalized Gauss–Newton with Levenberg–Marquardt regularization, full condensing, a dense dual
-// active-set QP on the factor from the preparation phase.
+// The paper's moving horizon estimator (Kraus et al. 2013, Sec. 3.1, Eq. 2; docs/design.md,
+// section 4), solved by one real-time iteration per sample (Sec. 4.2; docs/design.md, section 6):
+// multiple shooting, generalized Gauss–Newton with Levenberg–Marquardt regularization, full
+// condensing, a dense dual active-set QP on the factor from the preparation phase.
 //
 //   min  |P_e (z_0 - zbar)|^2 + sum_{j=0}^{n} |W_y,j (y_j - h_s(z_j))|^2
 //        + sum_{i=0}^{n-1} |W_u (yu_i - u_i)|^2
 //   s.t. z_{i+1} = F(z_i, u_i)  (RK4, z = (x, p), p' = 0),   p_min <= kappa, mu <= p_max
 //
 // Window: n <= M intervals of Ts, nodes t_{k-n} .. t_k; n grows from 0 at start-up to M and then
-// stays. Time alignment (DESIGN.md section 3): the GPS and steering-angle measurement taken at t_j
-// belongs to node j, the wheel-speed and steering-rate measurement taken at t_j to interval j - 1.
-// W_y,j = diag(1/sigma_gps, 1/sigma_gps, 1/sigma_delta) with the GPS entries zero when that fix
-// is invalid; W_u = diag(1/sigma_u1, 1/sigma_u2). Decision variables: z_0 and u_0 .. u_{M-1},
+// stays. Time alignment (docs/design.md, section 4): the GPS and steering-angle measurement taken
+// at t_j belongs to node j, the wheel-speed and steering-rate measurement taken at t_j to interval
+// j - 1. W_y,j = diag(1/sigma_gps, 1/sigma_gps, 1/sigma_delta) with the GPS entries zero when that
+// fix is invalid; W_u = diag(1/sigma_u1, 1/sigma_u2). Decision variables: z_0 and u_0 .. u_{M-1},
 // 6 + 2 M = 36. During start-up the intervals n .. M-1 are padding: their inputs carry a unit
 // residual on the step and no node after n has a measurement, so they decouple exactly.
 //

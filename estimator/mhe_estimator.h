@@ -1,6 +1,6 @@
 #pragma once
-// The MHE as the loop's Estimator (DESIGN.md sections 1 and 3): start-up, the time alignment of
-// the loop's measurements, and the two phases. Until the GPS course is known (the tractor has
+// The MHE as the loop's Estimator (docs/design.md, sections 2 and 4): start-up, the time alignment
+// of the loop's measurements, and the two phases. Until the GPS course is known (the tractor has
 // moved StartupOptions::course_min_distance_m) the estimate is the GPS position with the guessed
 // heading, the measured steering angle and p = 1, marked not valid; then the window starts at the
 // oldest buffered sample (at most M intervals back) with the course as heading and the moderate

@@ -1,5 +1,5 @@
 #pragma once
-// `fieldtrack batch` (DESIGN.md sections 8 and 10): many runs of one scenario, each a child
+// `fieldtrack batch` (docs/design.md, section 10): many runs of one scenario, each a child
 // process (`fieldtrack run DIR/runs/<k>/scenario.yaml --out DIR/runs/<k>`), `jobs` at a time, into
 // one batch directory; then batch.csv and batch_summary.json over them.
 //

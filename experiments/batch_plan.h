@@ -1,5 +1,5 @@
 #pragma once
-// The runs a batch consists of (DESIGN.md sections 8 and 10): `seeds` seeds crossed with the
+// The runs a batch consists of (docs/design.md, section 10): `seeds` seeds crossed with the
 // discrete alternatives of the `--vary` comma lists, with the drawn `--vary` values of each seed.
 //
 // Run k (0-based) is seed index s = k / A and alternative a = k % A, A the number of alternatives:

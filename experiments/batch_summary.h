@@ -1,5 +1,5 @@
 #pragma once
-// What a batch reports over its runs (DESIGN.md sections 7, 8 and 10): batch.csv, one row per
+// What a batch reports over its runs (docs/design.md, sections 9 and 10): batch.csv, one row per
 // run; batch_summary.json, the distribution of every headline metric per alternative with seeded
 // bootstrap confidence intervals, and the paired differences between alternatives on the same
 // seeds; batch_error_samples.csv, every scored sample of every completed run, behind the error

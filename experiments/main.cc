@@ -1,4 +1,4 @@
-// fieldtrack: the command line (DESIGN.md section 8).
+// fieldtrack: the command line (docs/design.md, section 10).
 
 #include <CLI/CLI.hpp>
 

@@ -1,7 +1,7 @@
 #pragma once
-// The metrics of a run (DESIGN.md section 7), computed from the record alone, so that they can be
-// recomputed from samples.csv. Every metric is taken over the scoring window t >= scoring_start_s;
-// the approach before it is reported apart.
+// The metrics of a run (docs/design.md, section 9), computed from the record alone, so that they
+// can be recomputed from samples.csv. Every metric is taken over the scoring window
+// t >= scoring_start_s; the approach before it is reported apart.
 
 #include <limits>
 #include <string>

@@ -1,9 +1,9 @@
 #pragma once
-// Child processes for a batch (DESIGN.md section 10): each run is fork + exec of a command, with
-// its stdout and stderr in files, so a crash costs that run only. The pool holds SIGINT, SIGTERM
-// and SIGCHLD blocked for its lifetime and takes them synchronously (sigtimedwait): a stop signal
-// is recorded for the caller, who forwards it to the children and waits for them, and no signal
-// is lost between two waits. The children start with the signal mask the process had before.
+// Child processes for a batch (docs/design.md, section 10): each run is fork + exec of a command,
+// with its stdout and stderr in files, so a crash costs that run only. The pool holds SIGINT,
+// SIGTERM and SIGCHLD blocked for its lifetime and takes them synchronously (sigtimedwait): a stop
+// signal is recorded for the caller, who forwards it to the children and waits for them, and no
+// signal is lost between two waits. The children start with the signal mask the process had before.
 //
 // Fork happens in a process that holds no thread pool and no GL context (the batch parent never
 // runs a simulation); between fork and exec the child makes only async-signal-safe calls.

@@ -1,7 +1,7 @@
 #pragma once
-// Scenario configuration (DESIGN.md section 8): the registry of every scenario key, YAML files,
-// `--set key=value` overrides, presets, and the fully resolved scenario written back as YAML that
-// replays the run bit for bit.
+// Scenario configuration (docs/design.md, section 10): the registry of every scenario key, YAML
+// files, `--set key=value` overrides, presets, and the fully resolved scenario written back as YAML
+// that replays the run bit for bit.
 //
 // The registry (scenario_keys.cc) is the one place where a key's name, type, unit, default, range
 // and documentation live; everything else (parsing, range checks, `fieldtrack keys`, the YAML and

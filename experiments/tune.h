@@ -1,9 +1,10 @@
 #pragma once
-// `fieldtrack tune`: the honest tuning of the baselines (DESIGN.md section 7). A coordinate search
-// over the controller's gains, each gain scaled by factors of 2^(+-1/2) until no move improves the
-// objective: the median over seeds of the mean true time-based error over the scoring window
-// (strips and headlands together). Run on whatever scenario is given (the recorded result used the
-// kinematic plant with true slip kappa = 0.9, mu = 0.8 and the paper's sensor noise).
+// `fieldtrack tune`: the honest tuning of the baselines (docs/design.md, section 7). A coordinate
+// search over the controller's gains, each gain scaled by factors of 2^(+-1/2) until no move
+// improves the objective: the median over seeds of the mean true time-based error over the scoring
+// window (strips and headlands together). Run on whatever scenario is given (docs/results.md
+// records a tuning on the kinematic plant with true slip kappa = 0.9, mu = 0.8 and the paper's
+// sensor noise).
 
 #include <nlohmann/json.hpp>
 

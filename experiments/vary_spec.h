@@ -1,5 +1,6 @@
 #pragma once
-// What a batch varies from run to run: the `--vary key=SPEC` arguments of DESIGN.md section 8.
+// What a batch varies from run to run: the `--vary key=SPEC` arguments
+// (docs/design.md, section 10).
 //
 //   uniform(a,b)      a real value drawn uniformly from [a, b) for every run
 //   normal(m,s)       a real value drawn from N(m, s^2), truncated to the key's range: a draw

@@ -1,7 +1,7 @@
 #pragma once
-// `fieldtrack video DIR` and `fieldtrack run --video` (DESIGN.md sections 8 and 9): the video of a
-// recorded run, made from its files only — samples.csv for the motion and scenario.yaml for the
-// field, regenerated from the recorded seed by the same terrain generator (its version is
+// `fieldtrack video DIR` and `fieldtrack run --video` (docs/design.md, sections 10 and 12): the
+// video of a recorded run, made from its files only — samples.csv for the motion and scenario.yaml
+// for the field, regenerated from the recorded seed by the same terrain generator (its version is
 // recorded in scenario.yaml and must match this build's).
 
 #include <string>

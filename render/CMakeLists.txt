@@ -10,8 +10,8 @@ add_library(ft_render
 target_include_directories(ft_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ft_render PUBLIC ft_engine PkgConfig::CAIRO PRIVATE nlohmann_json::nlohmann_json)
 
-# The 3-D scene and the video (DESIGN.md section 9), a library of its own so that the figures need
-# no GL. Linking: OSMesa directly (pkg-config osmesa); libEGL is dlopen'ed at run time
+# The 3-D scene and the video (docs/design.md, section 12), a library of its own so that the figures
+# need no GL. Linking: OSMesa directly (pkg-config osmesa); libEGL is dlopen'ed at run time
 # (gl_context.h says why), so neither libGL nor libOpenGL is ever linked; of OpenCV only core,
 # imgproc, imgcodecs and videoio (Debian's per-module -dev packages ship no CMake or pkg-config
 # files, hence find_library).

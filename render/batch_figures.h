@@ -1,5 +1,5 @@
 #pragma once
-// Figures of a batch directory (issue 7): the distribution of the headline errors per alternative
+// Figures of a batch directory: the distribution of the headline errors per alternative
 // as box plots, the CDF of the true time-based error over every scored sample, and the error
 // against soil wetness when the batch varied the soil. Read from batch.csv and
 // batch_error_samples.csv, written into DIR/figures/ as PNG, SVG and PDF with their CSV.

@@ -1,8 +1,8 @@
 #pragma once
-// A recorded run's CSV files (samples.csv, timing.csv: DESIGN.md section 8) read back for figures.
-// One header row, then one row per sample, comma separated, no quoting, split by the project's one
-// CSV reader (engine/csv_reader.h, which also says how numbers are read). Malformed input is an
-// error that names the file, the line and the column (1-based).
+// A recorded run's CSV files (samples.csv, timing.csv: docs/design.md, section 10) read back for
+// figures. One header row, then one row per sample, comma separated, no quoting, split by the
+// project's one CSV reader (engine/csv_reader.h, which also says how numbers are read). Malformed
+// input is an error that names the file, the line and the column (1-based).
 
 #include <cstddef>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// The 3-D scene of the video (DESIGN.md section 9), drawn with OpenGL 3.3 core shaders into a
-// framebuffer of its own (multisampled when asked) and resolved by a blit into the context's
+// The 3-D scene of the video (docs/design.md, section 12), drawn with OpenGL 3.3 core shaders into
+// a framebuffer of its own (multisampled when asked) and resolved by a blit into the context's
 // output: the field (render/terrain_mesh.h) lit by a low sun and shaded by height and soil, with a
 // sheen on wet ground; the tractor (render/tractor_model.h); the reference path ahead (black,
 // dashed), the true (blue) and estimated (vermillion) rear-axle trails, the GPS fixes (grey,

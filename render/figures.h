@@ -1,7 +1,7 @@
 #pragma once
 // The paper's figures (Kraus et al. 2013, Fig. 5–8 and Table 1) from a recorded run directory
-// (DESIGN.md sections 8 and 9). Each figure is drawn once per format, as NAME.png (300 dpi),
-// NAME.svg and NAME.pdf, with NAME.csv beside it holding exactly the numbers it plots:
+// (docs/design.md, sections 10 and 12). Each figure is drawn once per format, as NAME.png
+// (300 dpi), NAME.svg and NAME.pdf, with NAME.csv beside it holding exactly the numbers it plots:
 //   fig5_paths      reference, estimated and true rear-axle paths, GPS fixes, the start (x, y in m)
 //   fig6_inputs     (a) wheel speed, (b) steering rate with its bounds, (c) steering angle
 //   fig7_estimates  (a) heading, (b) κ, (c) μ: estimates, truth, the parameter bound of 1

@@ -1,8 +1,9 @@
 #pragma once
 // The OpenGL 3.3 core entry points the renderer uses, loaded at run time through the context's
-// own GetProcAddress (OSMesaGetProcAddress or eglGetProcAddress; DESIGN.md section 9: no GLEW,
-// and never libGL or libOpenGL in the process). Only the Khronos core header is included, for the
-// types and enums; no gl* symbol is referenced, so nothing resolves against a libGL by accident.
+// own GetProcAddress (OSMesaGetProcAddress or eglGetProcAddress): no GLEW, and never libGL or
+// libOpenGL in the process (docs/design.md, section 12). Only the Khronos core header is included,
+// for the types and enums; no gl* symbol is referenced, so nothing resolves against a libGL by
+// accident.
 
 #include <GL/glcorearb.h>
 

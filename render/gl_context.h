@@ -1,6 +1,6 @@
 #pragma once
-// An off-screen OpenGL 3.3 core context (DESIGN.md section 9) behind one small interface, with two
-// backends chosen at run time:
+// An off-screen OpenGL 3.3 core context (docs/design.md, section 12) behind one small interface,
+// with two backends chosen at run time:
 //   osmesa  Mesa's OSMesa (llvmpipe), rendering into a buffer in our memory; linked directly.
 //   egl     EGL on Mesa's surfaceless platform (EGL_MESA_platform_surfaceless), no window and no
 //           pbuffer: the frame lives in a framebuffer object. libEGL is loaded with dlopen.

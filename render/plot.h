@@ -1,7 +1,8 @@
 #pragma once
-// A small 2-D plotting layer on Cairo (DESIGN.md section 9) for the paper's figures and the video
-// overlay. A Figure is a retained description (axes, series, text) that one drawing function paints
-// onto any Cairo context, so the PNG, the SVG and the PDF of a figure come from the same path.
+// A small 2-D plotting layer on Cairo (docs/design.md, section 12) for the paper's figures and the
+// video overlay. A Figure is a retained description (axes, series, text) that one drawing function
+// paints onto any Cairo context, so the PNG, the SVG and the PDF of a figure come from the same
+// path.
 //
 // Units: the figure is laid out in millimetres and drawn in points (1 pt = 1/72 in = 25.4/72 mm),
 // the user unit of Cairo's PDF and SVG surfaces; a PNG scales points by dpi / 72. Page coordinates

@@ -1,6 +1,6 @@
 #pragma once
-// What the figures need from a run directory (DESIGN.md section 8): samples.csv, timing.csv when
-// present, and summary.json (the phase timings, the scenario's bounds, the version). A run
+// What the figures need from a run directory (docs/design.md, section 10): samples.csv, timing.csv
+// when present, and summary.json (the phase timings, the scenario's bounds, the version). A run
 // directory without summary.json is incomplete and refused.
 
 #include <optional>

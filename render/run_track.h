@@ -1,7 +1,7 @@
 #pragma once
-// What the video shows of a recorded run (DESIGN.md section 8: samples.csv), one entry per 0.2 s
-// sample, and the interpolation that turns 5 Hz samples into smooth motion at the video's rate:
-// the true pose through a cubic Hermite spline whose tangents are central differences of the
+// What the video shows of a recorded run (docs/design.md, section 10: samples.csv), one entry per
+// 0.2 s sample, and the interpolation that turns 5 Hz samples into smooth motion at the video's
+// rate: the true pose through a cubic Hermite spline whose tangents are central differences of the
 // samples (Catmull–Rom on the sample times), so position and heading are C1 across samples; the
 // rest (estimates, errors) linearly. The heading is unwrapped on reading. The tractor's height,
 // roll and pitch are not recorded at the sample rate; the renderer takes them from the ground

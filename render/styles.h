@@ -1,7 +1,7 @@
 #pragma once
-// The one look of every figure and of the video overlay (DESIGN.md section 9): each quantity keeps
-// its colour, width and dash wherever it appears. Okabe–Ito colours, told apart by dash and width
-// as well, so that the figures also read in greyscale.
+// The one look of every figure and of the video overlay (docs/design.md, section 12): each quantity
+// keeps its colour, width and dash wherever it appears. Okabe–Ito colours, told apart by dash and
+// width as well, so that the figures also read in greyscale.
 
 #include "render/plot.h"
 

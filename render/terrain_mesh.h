@@ -1,13 +1,13 @@
 #pragma once
-// The field as the video draws it (DESIGN.md section 9): the height field resampled on a coarser
-// grid of about 100k triangles (the physics grid of 0.1 m would be ~1.2M for the paper field),
-// cut into square tiles so that the renderer draws only those inside the view frustum. Heights and
-// normals come from the terrain's own bilinear query, so the drawn ground is the simulated one.
-// The soil map becomes a small RGBA texture (colour, and wetness in alpha for the sheen of mud and
-// wet grass), and the same texture sampled at every vertex: the field is shaded per vertex from
-// it (on llvmpipe the texture fetch per pixel cost a quarter of a frame; the mesh's 0.35 m cells
-// are finer than the 0.5 m soil cells, so patch edges are as sharp as with bilinear filtering),
-// the skirt beyond the field per pixel from the texture.
+// The field as the video draws it (docs/design.md, section 12): the height field resampled on a
+// coarser grid of about 100k triangles (the physics grid of 0.1 m would be ~1.2M for the paper
+// field), cut into square tiles so that the renderer draws only those inside the view frustum.
+// Heights and normals come from the terrain's own bilinear query, so the drawn ground is the
+// simulated one. The soil map becomes a small RGBA texture (colour, and wetness in alpha for the
+// sheen of mud and wet grass), and the same texture sampled at every vertex: the field is shaded
+// per vertex from it (on llvmpipe the texture fetch per pixel costs a quarter of a frame; the
+// mesh's 0.35 m cells are finer than the 0.5 m soil cells, so patch edges are as sharp as with
+// bilinear filtering), the skirt beyond the field per pixel from the texture.
 // Positions are relative to the terrain's origin() (the field's centre), in float.
 
 #include <Eigen/Geometry>

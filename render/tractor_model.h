@@ -1,7 +1,7 @@
 #pragma once
-// The tractor as the video draws it (DESIGN.md section 6 for its geometry): a compact tractor after
-// the paper's New Holland TZ25DA — chassis and bonnet, fenders, seat, a roll bar carrying the GPS
-// antenna, four wheels (the front ones steered with Ackermann geometry), and a mounted weeding
+// The tractor as the video draws it (docs/design.md, section 8 for its geometry): a compact tractor
+// after the paper's New Holland TZ25DA — chassis and bonnet, fenders, seat, a roll bar carrying the
+// GPS antenna, four wheels (the front ones steered with Ackermann geometry), and a mounted weeding
 // implement behind. Pure geometry on the CPU, so that it can be tested without a GL context.
 // Frames: world W (x east, y north, z up); body frame B at the rear-axle centre, x forward,
 // y left, z up. The renderer draws relative to a scene origin (the field's centre), in float.

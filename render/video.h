@@ -1,5 +1,5 @@
 #pragma once
-// The video of a recorded run (DESIGN.md section 9): for every frame, the 3-D scene
+// The video of a recorded run (docs/design.md, section 12): for every frame, the 3-D scene
 // (render/field_scene.h) at the interpolated record (render/run_track.h), seen by a chase camera
 // that follows smoothly, then the Cairo overlay (render/video_overlay.h), encoded to H.264 MP4
 // with cv::VideoWriter (FFmpeg backend, fourcc avc1). Rendering reads the record only: it never

@@ -1,5 +1,5 @@
 #pragma once
-// The video's 2-D overlay (DESIGN.md section 9), drawn with the figures' Cairo layer
+// The video's 2-D overlay (docs/design.md, section 12), drawn with the figures' Cairo layer
 // (render/plot.h) and their styles (render/styles.h) onto the frame: a panel with the time, the
 // current tracking error, κ̂ and μ̂, and a strip chart of the tracking error (true and estimated)
 // over the last `window_s` seconds. Sizes scale with the frame height (laid out for 720 rows).

@@ -40,8 +40,8 @@ std::optional<SoilType> soilFromName(std::string_view name) {
 // - K: Wong (2008) Sec. 2.4: shear deformation modulus about 1 cm for firm sandy terrain, up to
 //   about 2.5 cm for loose or wet mineral soils, 0.6 cm for clay at maximum compaction; organic
 //   surface mats (sod, muskeg) larger. Janosi & Hanamoto (1961) for the shear curve itself.
-// - mu_s: tire–grass traction on wet grass 0.2–0.35 (DESIGN.md section 6), dry turf about 0.5–0.6;
-//   rubber on dry concrete about 0.8 (the `hard` test surface).
+// - mu_s: tire–grass traction on wet grass 0.2–0.35 (docs/design.md, section 8), dry turf about
+//   0.5–0.6; rubber on dry concrete about 0.8 (the `hard` test surface).
 // - rolling resistance: ASABE D497 (Brixius 1987 traction equations): firm soil 0.04–0.05, tilled
 // or
 //   soft soil 0.07–0.12; concrete 0.01–0.02.

@@ -1,5 +1,5 @@
 #pragma once
-// Soils of the field (DESIGN.md section 6): the parameters of the Janosi–Hanamoto soil-shear
+// Soils of the field (docs/design.md, section 8): the parameters of the Janosi–Hanamoto soil-shear
 // traction model, rolling resistance and the implement's draft, per soil type, with presets from
 // the terramechanics and agricultural-machinery literature (sources in soil.cc). SI units.
 

@@ -1,7 +1,7 @@
 #pragma once
 // The field: a seeded height field of bumps on an optional uniform slope, and a soil map of
 // patches, with one direct bilinear height/gradient/soil query used by the tires and by the
-// renderer (DESIGN.md section 6).
+// renderer (docs/design.md, section 8).
 // Frames: the scenario frame W (x east, y north, z up), in which the reference, the truth and the
 // sensors live, in double. The Bullet world frame L is W shifted by origin() — the field's centre —
 // so that single-precision Bullet keeps its resolution (L = W - origin, z unchanged). SI units.

@@ -1,5 +1,5 @@
 #pragma once
-// The field as a Bullet collision object for the chassis (DESIGN.md section 6): a
+// The field as a Bullet collision object for the chassis (docs/design.md, section 8): a
 // btHeightfieldTerrainShape over the terrain's heights (optionally every stride-th grid point,
 // since the chassis only meets the ground when something goes wrong), placed so that the shape's
 // local origin — the centre of its AABB, half-way up its height range — lands where the grid's

@@ -1,5 +1,5 @@
 #pragma once
-// Condensing of a multiple-shooting Gauss–Newton least-squares problem (DESIGN.md section 5).
+// Condensing of a multiple-shooting Gauss–Newton least-squares problem (docs/design.md, section 6).
 //
 // Intervals i = 0..N-1 with linearized dynamics dz_{i+1} = A_i dz_i + B_i du_i + c_i, where c_i is
 // the shooting gap F(zbar_i, ubar_i) - zbar_{i+1}. The condensed variables are

@@ -1,5 +1,6 @@
 #pragma once
-// Dense strictly convex QP solver: the Goldfarb–Idnani dual active-set method (DESIGN.md sec. 5).
+// Dense strictly convex QP solver: the Goldfarb–Idnani dual active-set method
+// (docs/design.md, section 6).
 //
 //   min  1/2 x' H x + g' x
 //   s.t. lb  <=  x  <= ub      (n simple bounds, entries may be -inf / +inf)
@@ -10,7 +11,8 @@
 // unconstrained minimum x0 = -H^{-1} g, which is optimal for the dual, and adds the most violated
 // constraint at every iteration, dropping active constraints whose multiplier would turn negative
 // (the partial, "dual" steps). Splitting into factorize() (preparation: H = L L', J0 = L^{-T}) and
-// solve() (feedback: g and the bounds) is the real-time iteration's split (DESIGN.md section 5).
+// solve() (feedback: g and the bounds) is the real-time iteration's split
+// (docs/design.md, section 6).
 //
 // Every constraint is "two-sided": it is one constraint that may be active at either of its sides.
 // Internally a constraint active at its lower side has normal +a and the bound lb; at its upper

@@ -1,5 +1,5 @@
 #pragma once
-// Fixed-step RK4 over one sample interval with forward sensitivities (DESIGN.md section 5).
+// Fixed-step RK4 over one sample interval with forward sensitivities (docs/design.md, section 3).
 // The sensitivities are those of the discrete map itself (internal numerical differentiation of
 // the RK4 stages), so the Gauss–Newton Jacobians are exact for the discretized problem.
 //

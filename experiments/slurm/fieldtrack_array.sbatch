@@ -1,5 +1,5 @@
 #!/bin/bash
-# One shard of a fieldtrack batch per task of a Slurm job array (DESIGN.md section 10).
+# One shard of a fieldtrack batch per task of a Slurm job array (docs/design.md, section 10).
 # Submitted by submit_batch.sh as
 #   sbatch --array=1-N fieldtrack_array.sbatch FIELDTRACK N BATCH_ARGS...
 # Task I runs `FIELDTRACK batch BATCH_ARGS... --shard I/N --jobs <the task's CPUs>` into the batch

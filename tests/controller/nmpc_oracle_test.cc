@@ -1,4 +1,4 @@
-// An independent oracle for the NMPC (DESIGN.md section 5; issue 2). Ipopt solves the nonlinear
+// An independent oracle for the NMPC (docs/design.md, section 6). Ipopt solves the nonlinear
 // program of one NMPC sample, stated here from scratch by single shooting over the same RK4
 // discretization; Nmpc::solveToConvergence (Gauss–Newton with a line search) must reach the same
 // optimum, and one real-time iteration from the shifted previous solution must land close to it.
@@ -48,7 +48,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Agreement demanded of the Gauss–Newton optimum (issue 2).
+// Agreement demanded of the Gauss–Newton optimum.
 constexpr double kControlTol = 1e-5;  // max |u_gn - u_ipopt| [m/s or rad/s]
 constexpr double kCostRelTol = 1e-6;  // |J_gn - J_ipopt| / |J_ipopt| [-]
 // Gauss–Newton termination: the norm of the full QP step [-]. GN converges linearly here (2 to 42

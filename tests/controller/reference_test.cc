@@ -49,7 +49,7 @@ constexpr double kMaxCurvatureJump = 0.005;  // between adjacent pattern points 
 constexpr double kStripLengthTol = 1e-3;     // strip arc length vs its series value [m]
 constexpr double kRadiusSeriesTol = 5e-3;    // turn radius vs its series approximation [m]
 
-// The tractor (DESIGN.md section 2 and 4).
+// The tractor (docs/design.md, sections 3 and 5).
 constexpr double kWheelbase_m = 1.4;
 constexpr double kSteeringRateLimit_radps = 35.0 * kDeg;
 constexpr double kSteeringAngleLimit_rad = 35.0 * kDeg;

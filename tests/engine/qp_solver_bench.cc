@@ -1,7 +1,7 @@
-// Timings of DenseQpSolver on NMPC- and MHE-shaped problems (DESIGN.md section 5): the feedback
-// phase (solve) for a given number of constraints active at the solution, and the preparation
-// phase (factorize). Besides Google Benchmark's mean per iteration, every call is timed on its own
-// and the median of those is reported as call_median_ns.
+// Timings of DenseQpSolver on NMPC- and MHE-shaped problems (docs/design.md, section 6): the
+// feedback phase (solve) for a given number of constraints active at the solution, and the
+// preparation phase (factorize). Besides Google Benchmark's mean per iteration, every call is timed
+// on its own and the median of those is reported as call_median_ns.
 
 #include "engine/ocp/qp_solver.h"
 

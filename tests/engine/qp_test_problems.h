@@ -66,7 +66,7 @@ Eigen::MatrixXd randomSpdMatrix(RandomStream& rng, int n, double log10_cond, dou
 /// conditions. Data scales are drawn over two decades each, infinite bounds included.
 QpProblem makeKktProblem(RandomStream& rng, QpFamily family, int n, int m, double log10_cond);
 
-/// NMPC-shaped QP (DESIGN.md section 4): 31 variables (15 x (wheel speed, steering rate), one
+/// NMPC-shaped QP (docs/design.md, section 5): 31 variables (15 x (wheel speed, steering rate), one
 /// slack), 30 two-sided input bounds and a one-sided slack bound, 15 two-sided steering-angle
 /// rows (cumulative sums of the steering rates). `active_bounds` (<= 15) steering-rate bounds and
 /// `active_rows` (<= 8) steering-angle rows of the second half are active at the solution.

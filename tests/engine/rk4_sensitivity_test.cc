@@ -44,7 +44,7 @@ TEST(Rk4Sensitivity, SensitivitiesMatchCentralDifferencesOfTheDiscreteMap) {
 }
 
 TEST(Rk4Sensitivity, OneStepPerIntervalIsWithinMicrometresOfAFineIntegration) {
-  // DESIGN.md section 5: one RK4 step per 0.2 s interval is accurate to about 1e-6 m here.
+  // One RK4 step per 0.2 s interval (docs/design.md, section 3) is accurate to about 1e-6 m here.
   // Checked over the paper's operating range: 1.5 m/s, up to the 35 deg/s and 35 deg bounds.
   const KinematicModel m(1.4, 0.4);
   const Integrator coarse(m, kTs, 1), fine(m, kTs, 1000);

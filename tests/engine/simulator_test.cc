@@ -1,4 +1,4 @@
-// The lockstep loop's timing (DESIGN.md section 1): when each command reaches the actuators.
+// The lockstep loop's timing (docs/design.md, section 2): when each command reaches the actuators.
 
 #include "engine/simulator.h"
 
@@ -77,8 +77,8 @@ TEST(Simulator, EachCommandTakesEffectAtTheNextActuationTick) {
 
 TEST(Simulator, ALatencyOfAWholeSamplePeriodDelaysEveryCommandWithoutLosingOne) {
   // With the actuation period equal to the sample period, command k is due exactly when command
-  // k + 1 is issued: it must still take effect (it used to be overwritten, so the plant never
-  // received a command at all).
+  // k + 1 is issued: it must still take effect (were it overwritten by command k + 1, the plant
+  // would never receive a command at all).
   Loop loop;
   const auto log = loop.run(0.2, 2.0);
   // Commands 0 .. 8 take effect at 0.2 .. 1.8 s; command 9 would at 2.0 s, where the run ends.

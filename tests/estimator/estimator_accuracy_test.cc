@@ -21,7 +21,7 @@ constexpr int kSeeds = 10;
 constexpr double kDuration = 60.0;   // [s]
 constexpr double kScoreFrom = 15.0;  // [s], the scoring window's default start
 constexpr double kTurn = 15.0 * kDeg;
-// Issue 3's limits on the median over seeds of the per-seed RMSE, over samples with |delta| > 15.
+// Limits on the median over seeds of the per-seed RMSE, over samples with |delta| > 15.
 constexpr double kKappaRmseMax = 0.025;
 constexpr double kBetaRmseMax = 2.0 * kDeg;
 constexpr double kMuRmseMax = 0.08;

@@ -1,9 +1,9 @@
-// The oracle (DESIGN.md section 5): Ipopt solves the MHE's nonlinear program of a recorded window
-// — the same RK4 discretization with the same steps, the same cost, the same bounds — written
-// here independently of the solver (single shooting over (z_0, u_0..u_{n-1}), exact gradient by
-// forward sensitivities, the Hessian by central differences of that gradient). Our Gauss–Newton
-// iterated to convergence must reach the same optimum, and one real-time iteration from the
-// shifted guess must be close to it.
+// The oracle (docs/design.md, section 6): Ipopt solves the MHE's nonlinear program of a recorded
+// window — the same RK4 discretization with the same steps, the same cost, the same bounds —
+// written here independently of the solver (single shooting over (z_0, u_0..u_{n-1}), exact
+// gradient by forward sensitivities, the Hessian by central differences of that gradient). Our
+// Gauss–Newton iterated to convergence must reach the same optimum, and one real-time iteration
+// from the shifted guess must be close to it.
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"

@@ -1,7 +1,7 @@
-// A batch through Slurm for real (DESIGN.md section 10): a single-node Slurm started here as root
-// without systemd, a batch submitted by experiments/slurm/submit_batch.sh as a job array with the
-// merge depending on it (afterany), waited for by polling squeue, and its result compared with the
-// same batch run locally on the same seeds. Skipped, with the reason, without root or without
+// A batch through Slurm for real (docs/design.md, section 10): a single-node Slurm started here as
+// root without systemd, a batch submitted by experiments/slurm/submit_batch.sh as a job array with
+// the merge depending on it (afterany), waited for by polling squeue, and its result compared with
+// the same batch run locally on the same seeds. Skipped, with the reason, without root or without
 // slurm-wlm and munge (scripts/setup.sh installs them).
 //
 // The cluster is private: its own munge key, socket, pid and log (the socket's folder 0755, as

@@ -1,4 +1,4 @@
-// `fieldtrack batch` end to end (DESIGN.md sections 8 and 10): its directory, replay of one run
+// `fieldtrack batch` end to end (docs/design.md, section 10): its directory, replay of one run
 // from its scenario.yaml, failures that cost one run, resume, refusal of changed options, a
 // killed batch finished by a rerun, and shards merged into what one local batch writes.
 #include <gtest/gtest.h>

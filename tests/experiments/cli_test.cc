@@ -1,5 +1,5 @@
-// The command line's contract (DESIGN.md section 8): bad input gets a clear error naming what was
-// wrong and where, a non-zero exit, and nothing misleading written.
+// The command line's contract (docs/design.md, section 10): bad input gets a clear error naming
+// what was wrong and where, a non-zero exit, and nothing misleading written.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>

@@ -1,4 +1,4 @@
-// Issue 5's closed-loop accuracy statements on the physical tractor: the paper scenario with the
+// Closed-loop accuracy statements on the physical tractor: the paper scenario with the
 // MHE-NMPC on the Bullet tractor (wet, bumpy grass, the implement's draft, the GPS on the roll
 // bar), and the paired comparisons on `mud`. Statements over seeds, never one run: medians, 95th
 // percentiles and the sign of paired differences on most seeds. The true time-based error over
@@ -56,8 +56,8 @@ std::string list(const std::vector<double>& v) {
 }
 
 // The paper's real tractor: 0.26 m (strips) and 0.60 m (headland turns) mean, 0.68 / 1.54 m max.
-// Issue 5 asks for medians of at most 0.20 / 0.45 m (mean) and 0.50 / 1.15 m (p95): about a
-// quarter better than those (0.195 m would be exactly a quarter on the strips).
+// Targets: medians of at most 0.20 / 0.45 m (mean) and 0.50 / 1.15 m (p95), about a quarter
+// better than those (0.195 m would be exactly a quarter on the strips).
 TEST(ClosedLoopBullet, PaperScenarioTracksAQuarterBetterThanThePapersTractor) {
   std::vector<double> strip_mean, head_mean, strip_p95, head_p95, kappa_mae, kappa_mae_window;
   for (int seed = 1; seed <= kSeeds; ++seed) {

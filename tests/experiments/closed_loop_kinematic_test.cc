@@ -1,4 +1,4 @@
-// Issue 2's closed-loop statements: the paper's NMPC on the kinematic plant with the true state.
+// Closed-loop statements: the paper's NMPC on the kinematic plant with the true state.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,13 +12,14 @@
 namespace ft {
 namespace {
 
-// Targets of issue 2 (mean time-based error over the scoring window, from 15 s).
+// Targets (mean time-based error over the scoring window, from 15 s).
 constexpr double kStripMeanTarget_m = 0.02;
-// The issue's headland target is 0.05 m; with the paper's weights D = diag(1, 1, 5, 5) the NMPC
-// measures 0.056 m (kappa = mu = 1) and 0.060 m (kappa = 0.9, mu = 0.8) on this pattern, and the
-// figure barely moves with the turn's transition length (0.049 m for a bare arc, 0.057 m with
-// 10 m clothoids): the steering-rate weight sets it. This bound guards against regressions; the
-// unmet 0.05 m target is stated in the README and the issue note, not hidden here.
+// The headland target is 0.05 m; with the paper's weights D = diag(1, 1, 5, 5) the NMPC measures
+// 0.056 m (kappa = mu = 1) and 0.060 m (kappa = 0.9, mu = 0.8) on this pattern, and the figure
+// barely moves with the turn's transition length (0.049 m for a bare arc, 0.057 m with 10 m
+// clothoids): the steering-rate weight sets it. This bound guards against regressions; the unmet
+// 0.05 m target is stated in docs/results.md (the kinematic plant) and in docs/design.md's list of
+// deviations, not hidden here.
 constexpr double kHeadlandMeanBound_m = 0.065;
 
 Scenario kinematicTruth(double kappa, double mu) {

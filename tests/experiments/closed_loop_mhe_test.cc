@@ -1,4 +1,4 @@
-// Issue 3's closed-loop statements: MHE-NMPC on the kinematic plant with true slip kappa = 0.9,
+// Closed-loop statements: MHE-NMPC on the kinematic plant with true slip kappa = 0.9,
 // mu = 0.8 and the paper's sensor noise, over 10 seeds.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// The --vary specs of DESIGN.md section 8: what each form parses to, that every bad spec is an
-// error naming the spec, and that draws stay in their law's support.
+// The --vary specs (docs/design.md, section 10): what each form parses to, that every bad spec is
+// an error naming the spec, and that draws stay in their law's support.
 #include "experiments/vary_spec.h"
 
 #include <gtest/gtest.h>

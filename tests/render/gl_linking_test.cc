@@ -1,5 +1,5 @@
-// What the renderer links and loads (DESIGN.md section 9): never libGL or libOpenGL beside OSMesa
-// (every frame would be black and glGetString NULL), no libEGL on the OSMesa path (it is
+// What the renderer links and loads (docs/design.md, section 12): never libGL or libOpenGL beside
+// OSMesa (every frame would be black and glGetString NULL), no libEGL on the OSMesa path (it is
 // dlopen'ed by the egl backend only), of OpenCV only core, imgproc, imgcodecs and videoio, and
 // llvmpipe (or softpipe) as GL_RENDERER. This binary links ft_video as fieldtrack does and
 // creates only OSMesa contexts.

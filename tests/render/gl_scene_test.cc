@@ -1,5 +1,5 @@
 // The 3-D scene with a known camera and tractor pose, on both GL backends: where the tractor's
-// bonnet, the sky and the ground must be, the frame has their colours (DESIGN.md section 9).
+// bonnet, the sky and the ground must be, the frame has their colours (docs/design.md, section 12).
 
 #include <gtest/gtest.h>
 

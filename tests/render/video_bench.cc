@@ -1,4 +1,4 @@
-// The video path on the paper field at 1280x720 (issue 6 targets: the 3-D scene at >= 60 frames/s,
+// The video path on the paper field at 1280x720 (targets: the 3-D scene at >= 60 frames/s,
 // the whole path — scene, overlay, encoding — at >= 25 frames/s). One iteration is one frame;
 // items_per_second is the frame rate; proc_cpu_ms the CPU time of every thread of the process per
 // frame, which a shared machine's load disturbs much less than the wall time. Arguments: backend
@@ -154,7 +154,7 @@ void BM_WholePath(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 
-// The defaults (1 sample, the edge blend, encoding on its thread) first, then what they replaced
+// The defaults (1 sample, the edge blend, encoding on its thread) first, then the alternatives
 // (4 samples, no blend, encoding in the loop) for the ratio in one run.
 BENCHMARK(BM_Scene)
     ->Args({0, 1})

@@ -1,5 +1,5 @@
 // A written video decodes (cv::VideoCapture) to the expected frame count and size, as H.264, and
-// shows the scene (DESIGN.md section 9; render/video.h).
+// shows the scene (docs/design.md, section 12; render/video.h).
 
 #include "render/video.h"
 

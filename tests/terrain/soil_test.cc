@@ -30,7 +30,7 @@ TEST(SoilTest, PresetsOrderedFromFirmToSoft) {
   EXPECT_LT(hard.shear_modulus_m, dry.shear_modulus_m);
   EXPECT_LT(dry.shear_modulus_m, wet.shear_modulus_m);
   EXPECT_LT(wet.shear_modulus_m, mud.shear_modulus_m);
-  // DESIGN.md section 6: wet grass mu_s about 0.2-0.35.
+  // Wet grass mu_s about 0.2-0.35 (docs/design.md, section 8).
   EXPECT_GE(wet.friction_coefficient, 0.2);
   EXPECT_LE(wet.friction_coefficient, 0.35);
 }
