@@ -20,8 +20,8 @@ struct ControllerContext {
   bool fixed_params = false;    ///< kappa = mu = 1 whatever the estimate says (the ablation)
 };
 
-using ControllerFactory = std::function<std::unique_ptr<Controller>(const ScenarioReader&,
-                                                                    const ControllerContext&)>;
+using ControllerFactory =
+    std::function<std::unique_ptr<Controller>(const ScenarioReader&, const ControllerContext&)>;
 using ControllerComponent = Component<ControllerFactory>;
 using ControllerRegistry = ComponentRegistry<ControllerFactory>;
 

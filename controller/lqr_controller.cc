@@ -31,8 +31,8 @@ LqrDesign designLqr(const LqrOptions& o, double v_mps, double mu, double delta_f
     const Eigen::Vector3d PB = P * d.B_d;
     const double s = r + d.B_d.dot(PB);
     const Eigen::RowVector3d K = (PB.transpose() * d.A_d) / s;
-    const Eigen::Matrix3d next = Q + d.A_d.transpose() * P * d.A_d -
-                                 d.A_d.transpose() * PB * (PB.transpose() * d.A_d) / s;
+    const Eigen::Matrix3d next =
+        Q + d.A_d.transpose() * P * d.A_d - d.A_d.transpose() * PB * (PB.transpose() * d.A_d) / s;
     const double change = (next - P).norm();
     P = next;
     d.K = K;

@@ -84,10 +84,10 @@ struct Truth {
   double u1_mps = 0.0;            ///< realized wheel speed over the last interval
   double u2_radps = 0.0;          ///< realized steering rate over the last interval
   // Physical plant only (zero on the kinematic plant). Wheels in the order FL, FR, RL, RR.
-  double z_m = 0.0;                   ///< rear-axle centre height [m]
-  double roll_rad = 0.0;              ///< chassis roll, + = left side up [rad]
-  double pitch_rad = 0.0;             ///< chassis pitch, + = nose up [rad]
-  double mu_delta_rad = 0.0;          ///< atan(l yaw_rate / v) over the last interval [rad]
+  double z_m = 0.0;                        ///< rear-axle centre height [m]
+  double roll_rad = 0.0;                   ///< chassis roll, + = left side up [rad]
+  double pitch_rad = 0.0;                  ///< chassis pitch, + = nose up [rad]
+  double mu_delta_rad = 0.0;               ///< atan(l yaw_rate / v) over the last interval [rad]
   std::array<double, 4> slip_ratio{};      ///< longitudinal slip state, + = driving [-]
   std::array<double, 4> slip_angle_rad{};  ///< slip angle, + = contact sliding left [rad]
   std::array<double, 4> normal_load_n{};   ///< tire normal load [N]

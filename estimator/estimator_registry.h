@@ -20,8 +20,8 @@ struct EstimatorContext {
   bool fixed_params = false;  ///< kappa = mu = 1 fixed (the no-adaptation ablation)
 };
 
-using EstimatorFactory = std::function<std::unique_ptr<Estimator>(const ScenarioReader&,
-                                                                  const EstimatorContext&)>;
+using EstimatorFactory =
+    std::function<std::unique_ptr<Estimator>(const ScenarioReader&, const EstimatorContext&)>;
 using EstimatorComponent = Component<EstimatorFactory>;
 using EstimatorRegistry = ComponentRegistry<EstimatorFactory>;
 

@@ -86,7 +86,6 @@ ft::Scenario resolveScenario(const ScenarioArgs& a) {
   return sc;
 }
 
-
 // ---- The subcommands: each one's options, how it is added, and what it does -------------------
 
 struct RunCommand {
@@ -102,8 +101,7 @@ void add(CLI::App& root, RunCommand& c) {
   addScenarioOptions(c.app, c.scenario);
   c.app->add_option("--out", c.out_dir, "run directory to write")->required();
   c.app->add_flag("--figures", c.figures, "also write the paper's figures into DIR/figures");
-  c.app->add_flag("--video", c.video,
-                  "also write the video into DIR/video.mp4 (from the record)");
+  c.app->add_flag("--video", c.video, "also write the video into DIR/video.mp4 (from the record)");
 }
 
 int execute(const RunCommand& c) {
@@ -213,8 +211,8 @@ int execute(BatchCommand& c) {
   CLI::App* b = c.app;
   if (!c.merge.empty()) {
     if (b->count("--runs") + b->count("--out") + b->count("--vary") + b->count("--shard") +
-            b->count("--set") + b->count("--preset") + b->count("--seed") +
-            b->count("scenario") + b->count("--plugin") >
+            b->count("--set") + b->count("--preset") + b->count("--seed") + b->count("scenario") +
+            b->count("--plugin") >
         0) {
       std::cerr << "fieldtrack batch: --merge DIR takes no other options (the batch's own "
                    "are in DIR/batch_manifest.json)\n";
@@ -239,8 +237,7 @@ struct TuneCommand {
 
 void add(CLI::App& root, TuneCommand& c) {
   c.app = root.add_subcommand(
-      "tune",
-      "tune the gains a controller registers (--set controller=NAME) by coordinate search");
+      "tune", "tune the gains a controller registers (--set controller=NAME) by coordinate search");
   addScenarioOptions(c.app, c.scenario);
   c.app->add_option("--seeds", c.seeds, "seeds per evaluation (median)")
       ->check(CLI::Range(1, 1000));

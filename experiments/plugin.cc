@@ -73,10 +73,10 @@ const LoadedPlugin& loadPlugin(const std::string& path) {
   const auto register_fn = symbol<RegisterFn>(handle, "fieldtrack_plugin_register", path);
   LoadedPlugin record{absolute, version(), {}};
   if (record.built_against != kVersion || abi() != kPluginAbi) {
-    throw PluginError("plug-in " + path + " was built against fieldtrack " +
-                      record.built_against + " (plug-in ABI " + std::to_string(abi()) +
-                      "), this is fieldtrack " + kVersion + " (plug-in ABI " +
-                      std::to_string(kPluginAbi) + "); rebuild it against this version");
+    throw PluginError("plug-in " + path + " was built against fieldtrack " + record.built_against +
+                      " (plug-in ABI " + std::to_string(abi()) + "), this is fieldtrack " +
+                      kVersion + " (plug-in ABI " + std::to_string(kPluginAbi) +
+                      "); rebuild it against this version");
   }
   Host host(absolute, record);
   try {

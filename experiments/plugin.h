@@ -67,15 +67,14 @@ const std::vector<LoadedPlugin>& loadedPlugins();
 
 /// Defines the entry points of a plug-in whose registration function is `register_function`,
 /// a `void(ft::PluginHost&)`.
-#define FIELDTRACK_PLUGIN(register_function)                                          \
-  extern "C" __attribute__((visibility("default"))) const char*                       \
-  fieldtrack_plugin_version() {                                                       \
-    return FIELDTRACK_PLUGIN_BUILT_AGAINST;                                           \
-  }                                                                                   \
-  extern "C" __attribute__((visibility("default"))) int fieldtrack_plugin_abi() {     \
-    return ::ft::kPluginAbi;                                                          \
-  }                                                                                   \
-  extern "C" __attribute__((visibility("default"))) void fieldtrack_plugin_register(  \
-      ::ft::PluginHost& host) {                                                       \
-    register_function(host);                                                          \
+#define FIELDTRACK_PLUGIN(register_function)                                                  \
+  extern "C" __attribute__((visibility("default"))) const char* fieldtrack_plugin_version() { \
+    return FIELDTRACK_PLUGIN_BUILT_AGAINST;                                                   \
+  }                                                                                           \
+  extern "C" __attribute__((visibility("default"))) int fieldtrack_plugin_abi() {             \
+    return ::ft::kPluginAbi;                                                                  \
+  }                                                                                           \
+  extern "C" __attribute__((visibility("default"))) void fieldtrack_plugin_register(          \
+      ::ft::PluginHost& host) {                                                               \
+    register_function(host);                                                                  \
   }

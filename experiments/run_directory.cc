@@ -152,7 +152,8 @@ const std::vector<SampleColumn>& sampleColumns() {
 std::string samplesCsv(const RunResult& r) {
   const std::vector<SampleColumn>& columns = sampleColumns();
   std::string csv;
-  for (std::size_t c = 0; c < columns.size(); ++c) csv += (c ? "," : "") + std::string(columns[c].name);
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    csv += (c ? "," : "") + std::string(columns[c].name);
   csv += "\n";
   char field[64];
   const auto& samples = r.recorder.samples();

@@ -95,8 +95,8 @@ bool sameSpec(const KeySpec& a, const KeySpec& b) {
 void collect(std::vector<KeySpec>& out, std::map<std::string, std::string>& owner,
              const std::string& who, const std::vector<KeySpec>& keys) {
   for (const KeySpec& k : keys) {
-    const auto it = std::find_if(out.begin(), out.end(),
-                                 [&](const KeySpec& o) { return o.name == k.name; });
+    const auto it =
+        std::find_if(out.begin(), out.end(), [&](const KeySpec& o) { return o.name == k.name; });
     if (it == out.end()) {
       out.push_back(k);
       owner[k.name] = who;
@@ -122,7 +122,7 @@ std::vector<KeySpec> grouped(std::vector<KeySpec> keys) {
   std::vector<std::vector<std::size_t>> rank(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const std::string& n = keys[i].name;
-    for (std::size_t dot = n.find('.'); ; dot = n.find('.', dot + 1)) {
+    for (std::size_t dot = n.find('.');; dot = n.find('.', dot + 1)) {
       const std::string prefix = dot == std::string::npos ? n : n.substr(0, dot);
       first.emplace(prefix, first.size());
       rank[i].push_back(first[prefix]);
@@ -184,9 +184,13 @@ const std::vector<Preset>& scenarioPresets() {
   static const std::vector<Preset> presets = {
       {"paper", "the paper's settings on wet, bumpy grass (the defaults)", {}},
       {"dry", "the paper's settings on dry grass", {{"soil", "dry"}}},
-      {"mud", "the paper's settings in mud, with four-wheel drive (rear drive alone digs in)", {{"soil", "mud"}, {"vehicle.four_wheel_drive", "true"}}},
+      {"mud",
+       "the paper's settings in mud, with four-wheel drive (rear drive alone digs in)",
+       {{"soil", "mud"}, {"vehicle.four_wheel_drive", "true"}}},
       {"hard", "the paper's settings on the hard test surface", {{"soil", "hard"}}},
-      {"kinematic", "the paper's kinematic model as the plant, the MHE damped for an exact model", {{"plant", "kinematic"}, {"mhe.param_damping", "100"}}},
+      {"kinematic",
+       "the paper's kinematic model as the plant, the MHE damped for an exact model",
+       {{"plant", "kinematic"}, {"mhe.param_damping", "100"}}},
   };
   return presets;
 }

@@ -16,9 +16,9 @@ std::vector<std::string> tunedKeys(const std::string& controller) {
     for (const ControllerComponent& e : controllerRegistry().entries()) {
       if (!e.tunable_keys.empty()) tunable += (tunable.empty() ? "" : ", ") + e.name;
     }
-    throw ScenarioError("tune", "controller",
-                        "controller '" + controller + "' registers no gains to tune; these do: " +
-                            tunable);
+    throw ScenarioError(
+        "tune", "controller",
+        "controller '" + controller + "' registers no gains to tune; these do: " + tunable);
   }
   return c.tunable_keys;
 }

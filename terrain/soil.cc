@@ -54,8 +54,8 @@ namespace {
 struct SoilPresetRow {
   SoilType type;
   const char* doc;
-  double cohesion_pa, friction_angle_deg, shear_modulus_m, friction_coefficient,
-      rolling_resistance, draft_factor;
+  double cohesion_pa, friction_angle_deg, shear_modulus_m, friction_coefficient, rolling_resistance,
+      draft_factor;
 };
 
 // Wet grass is calibrated to the paper's field, the only measurement of it there is: the MHE's

@@ -4,8 +4,8 @@
 // the terramechanics and agricultural-machinery literature (sources in soil.cc). SI units.
 
 #include <array>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string_view>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The tractor's actuation on its schedule (DESIGN.md section 6): the wheel-speed PID on
+// The tractor's actuation on its schedule (docs/design.md, section 8): the wheel-speed PID on
 // actuation ticks, the pedal lag and the steering servo on every physics tick (actuators.h). The
 // plant interface hands the plant only its physics tick dt, so the actuation tick is every
 // n = max(1, round(period / dt)) physics ticks, counted from the first — the simulator's own

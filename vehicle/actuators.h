@@ -1,7 +1,7 @@
 #pragma once
-// Actuators of the physical tractor (DESIGN.md section 6): the wheel-speed command through a PID
-// on a pedal (swash-plate) actuator with lag and a torque limit, a brake that locks the wheels, the
-// steering-rate command through a servo with lag, gain error, rate limit and a mechanical stop,
+// Actuators of the physical tractor (docs/design.md, section 8): the wheel-speed command through a
+// PID on a pedal (swash-plate) actuator with lag and a torque limit, a brake that locks the wheels,
+// the steering-rate command through a servo with lag, gain error, rate limit and a mechanical stop,
 // and the Ackermann linkage. The PID runs on actuation ticks (5 ms); the lags and the servo are
 // integrated exactly over every physics tick. SI units.
 

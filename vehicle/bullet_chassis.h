@@ -1,5 +1,5 @@
 #pragma once
-// The tractor's chassis as a Bullet rigid body (DESIGN.md section 6): 6 DOF, gravity, and the
+// The tractor's chassis as a Bullet rigid body (docs/design.md, section 8): 6 DOF, gravity, and the
 // collision of its box with the terrain's ground shape, for when something goes wrong (rolling
 // over, a deep rut); the tires' forces reach it as one wrench per tick. Bullet's own vehicle and
 // wheel contacts are not used, since they cannot produce longitudinal slip.

@@ -284,7 +284,7 @@ Measurement BulletTractor::sample() {
   truth_.z_m = p_ra.z();
   truth_.pitch_rad = std::asin(std::clamp(e_x.z(), -1.0, 1.0));
   truth_.roll_rad = std::atan2(e_y.z(), e_z.z());
-  // Interval statistics (DESIGN.md section 6): kappa from the same wheels and r_e as the
+  // Interval statistics (docs/design.md, section 8): kappa from the same wheels and r_e as the
   // wheel-speed sensor; mu delta from the yaw rate against the bicycle-equivalent angle.
   if (t_int > 0.0) {
     truth_.kappa = std::abs(int_wheel_m_) > kMinWheelTravel_m ? int_along_m_ / int_wheel_m_ : 1.0;

@@ -1,10 +1,11 @@
 #pragma once
-// The physical tractor (DESIGN.md section 6), as a set of subsystems: a Bullet rigid-body chassis
-// over the terrain's height field (bullet_chassis.h), the actuation (actuation.h), the oscillating
-// front axle (front_axle_pivot.h), one tire contact per wheel (tire_contact.h) with its spin and
-// slip (wheel.h), the drive line (driveline.h), the implement's draft (implement.h) and the sensor
-// suite (sensor_suite.h). This class supplies the numbers and the order: one physics tick
-// synchronizes every subsystem at t (actuators -> front axle -> tire contacts -> drive-line split
+// The physical tractor (docs/design.md, section 8), as a set of subsystems: a Bullet rigid-body
+// chassis over the terrain's height field (bullet_chassis.h), the actuation (actuation.h), the
+// oscillating front axle (front_axle_pivot.h), one tire contact per wheel (tire_contact.h) with its
+// spin and slip (wheel.h), the drive line (driveline.h), the implement's draft (implement.h) and
+// the sensor suite (sensor_suite.h). This class supplies the numbers and the order: one physics
+// tick synchronizes every subsystem at t (actuators -> front axle -> tire contacts -> drive-line
+// split
 // -> the wrench on the chassis), then advances the chassis by dt and gathers the interval
 // statistics of the truth.
 //

@@ -1,7 +1,7 @@
 #pragma once
-// The tractor's drive line (DESIGN.md section 6): the hydrostatic drive's axle torque T to an open
-// rear differential, and in four-wheel drive on through a rigid transfer case with lead to an open
-// front differential; a brake that locks the driven wheels. SI units; wheels FL, FR, RL, RR.
+// The tractor's drive line (docs/design.md, section 8): the hydrostatic drive's axle torque T to an
+// open rear differential, and in four-wheel drive on through a rigid transfer case with lead to an
+// open front differential; a brake that locks the driven wheels. SI units; wheels FL, FR, RL, RR.
 //
 // Each wheel's implicit step is linear in its drive torque: omega+_i = A_i + B_i T_i
 // (wheel.h). An open differential gives both wheels of an axle the same torque, T_axle / 2, so the

@@ -1,6 +1,6 @@
 #pragma once
-// The tractor's oscillating front axle (DESIGN.md section 6): a massless beam on a pivot on the
-// chassis' x_B axis, carrying the two front hubs, free to roll relative to the chassis up to a
+// The tractor's oscillating front axle (docs/design.md, section 8): a massless beam on a pivot on
+// the chassis' x_B axis, carrying the two front hubs, free to roll relative to the chassis up to a
 // mechanical stop. Frames: W (x east, y north, z up); chassis B (x forward, y left, z up). SI
 // units; angles in rad.
 //

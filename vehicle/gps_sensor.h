@@ -1,8 +1,8 @@
 #pragma once
-// RTK-GPS error model (DESIGN.md section 6): a Gaussian core, heavy tails (a scale mixture), slow
-// multipath drift (first-order Gauss–Markov), float-solution episodes (a bias drawn per episode)
-// and dropouts flagged invalid, each configurable and each with its own random stream, so turning
-// one off never shifts another's numbers. Frame W, metres.
+// RTK-GPS error model (docs/design.md, section 8): a Gaussian core, heavy tails (a scale mixture),
+// slow multipath drift (first-order Gauss–Markov), float-solution episodes (a bias drawn per
+// episode) and dropouts flagged invalid, each configurable and each with its own random stream, so
+// turning one off never shifts another's numbers. Frame W, metres.
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #pragma once
-// The implement on the drawbar (DESIGN.md section 6): its draft, a force at the hitch against the
-// direction of travel,
+// The implement on the drawbar (docs/design.md, section 8): its draft, a force at the hitch against
+// the direction of travel,
 //   F_draft = draft_n draft_factor(soil) (1 + c_v v^2) / (1 + c_v v_ref^2) clamp(v / v_fade, -1,
 //   1),
 // along -x_B projected on the horizontal, v the hitch's speed along it (the speed dependence of

@@ -1,6 +1,6 @@
 #pragma once
-// One tire's contact with the ground in one physics tick (DESIGN.md section 6): the ground under
-// the hub (the contact envelope of wheel.h), the tire's radial spring, the contact point and
+// One tire's contact with the ground in one physics tick (docs/design.md, section 8): the ground
+// under the hub (the contact envelope of wheel.h), the tire's radial spring, the contact point and
 // frame, the contact patch the shear forces act on, and rolling resistance. Frames: W (x east,
 // y north, z up); the contact frame has e_f along the wheel's heading in the ground's tangent
 // plane, e_l to its left, n the ground normal. SI units.

@@ -1,7 +1,7 @@
 #pragma once
-// Tire–soil shear forces (DESIGN.md section 6): the Janosi–Hanamoto shear curve of the contact
-// patch on combined slip, capped by a friction ellipse. Wheel frame: x forward along the wheel's
-// heading in the ground plane, y to its left. SI units.
+// Tire–soil shear forces (docs/design.md, section 8): the Janosi–Hanamoto shear curve of the
+// contact patch on combined slip, capped by a friction ellipse. Wheel frame: x forward along the
+// wheel's heading in the ground plane, y to its left. SI units.
 //
 //   s = |(s_x, s_y)|,   x = s L / K,   g(x) = 1 - (1 - e^{-x}) / x      (Janosi & Hanamoto 1961)
 //   F_max = grip min(A c + W tan(phi), mu_s W),   A = b L

@@ -1,7 +1,7 @@
 #pragma once
-// Where the tractor's parts sit on the chassis (DESIGN.md section 6), from its numbers at static
-// load on flat ground: the hubs at their tires' static deflections, the front-axle pivot, the
-// antenna, the hitch and the chassis' collision box. Chassis frame B: x forward, y left, z up,
+// Where the tractor's parts sit on the chassis (docs/design.md, section 8), from its numbers at
+// static load on flat ground: the hubs at their tires' static deflections, the front-axle pivot,
+// the antenna, the hitch and the chassis' collision box. Chassis frame B: x forward, y left, z up,
 // origin at the centre of mass. SI units; wheels FL, FR, RL, RR.
 //
 //   static wheel load  W_f = m g a / (2 l),  W_r = m g (l - a) / (2 l)   (a: COM ahead of the

@@ -1,10 +1,10 @@
 #pragma once
-// Numbers of the physical tractor (DESIGN.md section 6), after the paper's New Holland TZ25DA: a
-// sub-compact 25 hp tractor with a hydrostatic transmission. Only the wheelbase (1.4 m) and the
-// antenna (0.4 m behind the rear axle, about 2 m high) are the paper's; the rest are class values
-// of sub-compact tractors (operating mass 0.8-0.9 t with operator, about 40 % on the front axle,
-// 6-12 front and 9.5-16 rear tires, tracks about 1 m), stated here as the assumptions they are.
-// Vehicle frame B: x forward, y left, z up. SI units; angles in rad.
+// Numbers of the physical tractor (docs/design.md, section 8), after the paper's New Holland
+// TZ25DA: a sub-compact 25 hp tractor with a hydrostatic transmission. Only the wheelbase (1.4 m)
+// and the antenna (0.4 m behind the rear axle, about 2 m high) are the paper's; the rest are class
+// values of sub-compact tractors (operating mass 0.8-0.9 t with operator, about 40 % on the front
+// axle, 6-12 front and 9.5-16 rear tires, tracks about 1 m), stated here as the assumptions they
+// are. Vehicle frame B: x forward, y left, z up. SI units; angles in rad.
 
 #include <cmath>
 

@@ -1,8 +1,8 @@
 #pragma once
-// One wheel of the physical tractor (DESIGN.md section 6): its contact with the terrain, sampled
-// along the contact arc, and its spin and slip states, integrated implicitly.
-// Frames: W (x east, y north, z up); the wheel frame has x along the wheel's heading in the
-// ground's tangent plane, y to its left, z along the ground normal. SI units.
+// One wheel of the physical tractor (docs/design.md, section 8): its contact with the terrain,
+// sampled along the contact arc, and its spin and slip states, integrated implicitly. Frames: W (x
+// east, y north, z up); the wheel frame has x along the wheel's heading in the ground's tangent
+// plane, y to its left, z along the ground normal. SI units.
 //
 // Contact: a rigid circle resting on sample k of the arc would put its nadir at
 // g_k = h(p_k) - r (1 - cos theta_k); the ground seen by the hub is the smooth maximum of the g_k

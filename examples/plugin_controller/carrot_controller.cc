@@ -44,9 +44,9 @@ class CarrotController final : public ft::Controller {
     ft::Command c;
     c.u2_radps = std::clamp(o_.steer_gain_1ps * (delta_des - e.x(ft::Ix::delta)),
                             -o_.steer_rate_max_radps, o_.steer_rate_max_radps);
-    c.u1_mps = std::clamp(
-        (target.speed_mps + o_.progress_gain_1ps * (target.s_m - here.s_m)) / kappa, 0.0,
-        o_.speed_max_mps);
+    c.u1_mps =
+        std::clamp((target.speed_mps + o_.progress_gain_1ps * (target.s_m - here.s_m)) / kappa, 0.0,
+                   o_.speed_max_mps);
     return c;
   }
 

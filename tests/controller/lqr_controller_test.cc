@@ -37,11 +37,10 @@ TEST(LqrDesign, TheGainSolvesTheRiccatiEquationAndStabilizesOverTheOperatingRang
         const LqrDesign d = designLqr(o, v, mu, ff, Eigen::Matrix3d::Zero());
         ASSERT_TRUE(d.converged) << v << " " << mu;
         const Eigen::Vector3d PB = d.P * d.B_d;
-        const Eigen::Matrix3d residual =
-            Q + d.A_d.transpose() * d.P * d.A_d -
-            d.A_d.transpose() * PB * PB.transpose() * d.A_d /
-                (o.weight_steer_rate_s2prad2 + d.B_d.dot(PB)) -
-            d.P;
+        const Eigen::Matrix3d residual = Q + d.A_d.transpose() * d.P * d.A_d -
+                                         d.A_d.transpose() * PB * PB.transpose() * d.A_d /
+                                             (o.weight_steer_rate_s2prad2 + d.B_d.dot(PB)) -
+                                         d.P;
         EXPECT_LT(residual.norm(), kRiccatiTol * d.P.norm()) << v << " " << mu;
         const Eigen::Matrix3d closed = d.A_d - d.B_d * d.K;
         const double radius = closed.eigenvalues().cwiseAbs().maxCoeff();

@@ -1,7 +1,7 @@
 // Accuracy of the MHE (and, for comparison, the EKF) on the kinematic plant with the paper's
-// Gaussian sensors (Sec. 5), the plant driven open-loop (no controller in the loop): field-like turns (25 deg held for 7 s,
-// alternating, with straight stretches between) for the accuracy, weaving for the bounds and the
-// dropout.
+// Gaussian sensors (Sec. 5), the plant driven open-loop (no controller in the loop): field-like
+// turns (25 deg held for 7 s, alternating, with straight stretches between) for the accuracy,
+// weaving for the bounds and the dropout.
 
 #include <gtest/gtest.h>
 

@@ -245,8 +245,8 @@ TEST(Batch, AMalformedManifestIsNamedNotCrashedOn) {
     const auto r = fieldtrack("batch --merge " + dir.string());
     EXPECT_NE(r.exit_code, 0) << manifest;
     EXPECT_NE(r.output.find("batch_manifest.json"), std::string::npos) << manifest << r.output;
-    EXPECT_NE(r.output.find("malformed batch manifest"), std::string::npos)
-        << manifest << "\n" << r.output;
+    EXPECT_NE(r.output.find("malformed batch manifest"), std::string::npos) << manifest << "\n"
+                                                                            << r.output;
   }
 }
 

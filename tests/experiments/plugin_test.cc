@@ -50,8 +50,8 @@ int lines(const std::string& s) {
 /// A bad plug-in stops the command before anything is written, with one line naming the file.
 void expectRefused(const std::string& plugin, const std::string& why, const std::string& name) {
   const fs::path out = tempDir("ft_plugin_" + name);
-  const Result r = fieldtrack("run --plugin " + plugin + " --set plant=kinematic --out " +
-                              out.string());
+  const Result r =
+      fieldtrack("run --plugin " + plugin + " --set plant=kinematic --out " + out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(lines(r.output), 1) << r.output;
   EXPECT_NE(r.output.find(plugin), std::string::npos) << r.output;

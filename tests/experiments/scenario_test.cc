@@ -360,9 +360,10 @@ TEST_F(ScenarioFiles, SequenceOrMapWhereAScalarIsExpectedNamesTheKey) {
             scenarioPath() + ":2:3: key 'seed' expects an integer, found a map");
   EXPECT_EQ(yamlError("seed:\n"),
             scenarioPath() + ":1:1: key 'seed' expects an integer, found nothing");
-  EXPECT_EQ(yamlError("nmpc: 5\n"), scenarioPath() +
-                                        ":1:7: 'nmpc' is a section of keys (e.g. 'nmpc.steer_rate_max_degps'), "
-                                        "not a key; found '5'");
+  EXPECT_EQ(yamlError("nmpc: 5\n"),
+            scenarioPath() +
+                ":1:7: 'nmpc' is a section of keys (e.g. 'nmpc.steer_rate_max_degps'), "
+                "not a key; found '5'");
   EXPECT_EQ(yamlError("preset: [dry]\n"),
             scenarioPath() + ":1:9: 'preset' expects a preset name, found a sequence");
 }
@@ -377,7 +378,8 @@ TEST_F(ScenarioFiles, UnknownPresetListsTheValidOnes) {
   EXPECT_EQ(errorOf([] { Scenario::fromPreset("wet"); }),
             "unknown preset 'wet'; valid presets: paper, dry, mud, hard, kinematic");
   EXPECT_EQ(yamlError("preset: wet\n"),
-            scenarioPath() + ":1:9: unknown preset 'wet'; valid presets: paper, dry, mud, hard, kinematic");
+            scenarioPath() +
+                ":1:9: unknown preset 'wet'; valid presets: paper, dry, mud, hard, kinematic");
 }
 
 TEST_F(ScenarioFiles, FailedMergeLeavesTheScenarioUnchanged) {

@@ -1,6 +1,6 @@
 // The physical tractor alone (physics, tires, actuators, sensors) at 1 kHz on the paper's field:
 // one benchmark iteration is one 1 ms tick with its share of actuation (every 5 ms) and sampling
-// (every 0.2 s). Target (issue 4): at least 400 x real time, i.e. at most 2.5 us per tick.
+// (every 0.2 s). Target: at least 400 x real time, i.e. at most 2.5 us per tick.
 
 #include <benchmark/benchmark.h>
 
