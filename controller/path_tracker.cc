@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "controller/progress_speed.h"
 #include "engine/angles.h"
 
 namespace ft {
@@ -51,9 +52,8 @@ Command PathTracker::feedback(const Estimate& e, double t_s) {
   Command c;
   c.u2_radps = std::clamp(o_.steer_gain_1ps * (delta_des - delta), -o_.steer_rate_max_radps,
                           o_.steer_rate_max_radps);
-  const double s_ref = target.s_m;
-  c.u1_mps = std::clamp((v_ref + o_.progress_gain_1ps * (s_ref - here.s_m)) / kappa, 0.0,
-                        o_.speed_max_mps);
+  c.u1_mps =
+      progressSpeedCommand(target, here.s_m, kappa, o_.progress_gain_1ps, o_.speed_max_mps);
   if (!std::isfinite(c.u1_mps) || !std::isfinite(c.u2_radps)) c = Command{0.0, 0.0, true};
   health_.plan_max_abs_delta_rad = std::abs(delta_des);
   health_.plan_max_abs_u2_radps = std::abs(c.u2_radps);

@@ -43,7 +43,10 @@ class TruthSource {
 
 class Plant : public TruthSource {
  public:
-  /// Latest command reaches the actuators (called on actuation ticks).
+  /// An actuation tick: the command in force (the newest that has reached the actuators; zero
+  /// until the first one arrives) is handed over, and the plant runs its actuation controllers
+  /// (the wheel-speed PID). Called on every actuation tick, before that tick's step; the plant
+  /// keeps no actuation schedule of its own.
   virtual void actuate(const Command& cmd) = 0;
   /// Advance the physics by one tick of dt_s.
   virtual void step(double dt_s) = 0;

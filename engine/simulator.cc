@@ -84,6 +84,7 @@ double Simulator::run() {
   // next one (when the latency reaches a whole sample period, e.g. an actuation period equal to
   // the sample period): it is queued, never overwritten, so every command takes effect in order.
   CommandQueue in_flight;
+  Command in_force;  // what the actuators hold; zero until the first command arrives
 
   const auto start = Clock::now();
   for (long tick = 0; tick <= total_ticks_; ++tick) {
@@ -116,17 +117,16 @@ double Simulator::run() {
                                                    static_cast<double>(ticks_per_actuation_)));
         latency_ticks = std::max(1L, n) * ticks_per_actuation_;
       }
-      // A full queue (latencies of many sample periods) hands its oldest command over now rather
-      // than lose one.
-      if (in_flight.full()) plant_.actuate(in_flight.pop().command);
+      // A full queue (latencies of many sample periods) puts its oldest command in force now
+      // rather than lose one.
+      if (in_flight.full()) in_force = in_flight.pop().command;
       in_flight.push(rec.command, tick + latency_ticks);
     }
     if (tick == total_ticks_) break;
-    if (tick % ticks_per_actuation_ == 0 && in_flight.due(tick)) {
+    if (tick % ticks_per_actuation_ == 0) {
       // Of the commands due by now, the newest is the one in force.
-      Command latest = in_flight.pop().command;
-      while (in_flight.due(tick)) latest = in_flight.pop().command;
-      plant_.actuate(latest);
+      while (in_flight.due(tick)) in_force = in_flight.pop().command;
+      plant_.actuate(in_force);
     }
     plant_.step(dt);
   }

@@ -1,10 +1,7 @@
 #pragma once
-// The tractor's actuation on its schedule (docs/design.md, section 8): the wheel-speed PID on
-// actuation ticks, the pedal lag and the steering servo on every physics tick (actuators.h). The
-// plant interface hands the plant only its physics tick dt, so the actuation tick is every
-// n = max(1, round(period / dt)) physics ticks, counted from the first — the simulator's own
-// actuation ticks, where commands arrive, whenever its period is the scenario's actuation period.
-// SI units.
+// The tractor's actuation (docs/design.md, section 8): the wheel-speed PID on the simulator's
+// actuation ticks (Plant::actuate), the pedal lag and the steering servo on every physics tick
+// (actuators.h). The schedule is the simulator's alone. SI units.
 
 #include "engine/types.h"
 #include "vehicle/actuators.h"
@@ -19,11 +16,12 @@ class Actuation {
   Actuation(const DrivelineOptions& driveline, const SteeringOptions& steering, double period_s,
             double delta0_rad);
 
-  /// The latest command reaches the actuators; braking also zeroes the steering rate.
-  void command(const Command& cmd);
-  /// One physics tick of dt_s: the PID on an actuation tick, on the measured rear wheel speed
-  /// [m/s]; then the lags. Returns the axle torque [N m].
-  double advance(double dt_s, double wheel_speed_mps);
+  /// An actuation tick: the command in force reaches the actuators (braking also zeroes the
+  /// steering rate), and the PID updates on the measured rear wheel speed [m/s].
+  void tick(const Command& cmd, double wheel_speed_mps);
+  /// One physics tick of dt_s: the pedal lag and the steering servo. Returns the axle torque
+  /// [N m].
+  double advance(double dt_s);
 
   /// Drive in neutral (no torque; the brake still works) or engaged again.
   void setDriveEngaged(bool engaged) { speed_.setEngaged(engaged); }
@@ -33,8 +31,6 @@ class Actuation {
  private:
   WheelSpeedActuator speed_;
   SteeringServo steering_;
-  double period_s_;
-  long tick_ = 0;
 };
 
 }  // namespace ft

@@ -50,7 +50,7 @@ class BulletTractor final : public Plant {
   BulletTractor(const BulletTractor&) = delete;
   BulletTractor& operator=(const BulletTractor&) = delete;
 
-  void actuate(const Command& cmd) override { actuation_.command(cmd); }
+  void actuate(const Command& cmd) override { actuation_.tick(cmd, rearWheelSpeed_mps()); }
   void step(double dt_s) override;
   Measurement sample() override;
   Truth truth() const override { return truth_; }

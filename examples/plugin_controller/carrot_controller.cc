@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 
+#include "controller/progress_speed.h"
 #include "experiments/plugin.h"
 
 namespace {
@@ -44,9 +45,8 @@ class CarrotController final : public ft::Controller {
     ft::Command c;
     c.u2_radps = std::clamp(o_.steer_gain_1ps * (delta_des - e.x(ft::Ix::delta)),
                             -o_.steer_rate_max_radps, o_.steer_rate_max_radps);
-    c.u1_mps =
-        std::clamp((target.speed_mps + o_.progress_gain_1ps * (target.s_m - here.s_m)) / kappa, 0.0,
-                   o_.speed_max_mps);
+    c.u1_mps = ft::progressSpeedCommand(target, here.s_m, kappa, o_.progress_gain_1ps,
+                                        o_.speed_max_mps);
     return c;
   }
 

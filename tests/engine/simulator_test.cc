@@ -63,15 +63,33 @@ struct Loop {
   }
 };
 
+/// The ticks at which the command in force changes, with the command then in force.
+std::vector<LoggingPlant::Actuation> changes(const std::vector<LoggingPlant::Actuation>& log) {
+  std::vector<LoggingPlant::Actuation> out;
+  for (const LoggingPlant::Actuation& a : log) {
+    if (out.empty() ? a.u1_mps != 0.0 : a.u1_mps != out.back().u1_mps) out.push_back(a);
+  }
+  return out;
+}
+
+TEST(Simulator, ThePlantIsActuatedOnEveryActuationTick) {
+  Loop loop;
+  const auto log = loop.run(0.005, 2.0);
+  ASSERT_EQ(log.size(), 400u);  // ticks 0, 5, ..., 1995; none at the final tick 2000
+  for (std::size_t k = 0; k < log.size(); ++k) EXPECT_EQ(log[k].tick, 5L * static_cast<long>(k));
+  EXPECT_EQ(log.front().u1_mps, 0.0);  // nothing has arrived at tick 0: the zero command
+}
+
 TEST(Simulator, EachCommandTakesEffectAtTheNextActuationTick) {
   Loop loop;
-  const auto log = loop.run(0.005, 2.0);  // samples at 0, 0.2, ..., 2.0 s: 11 commands
+  const auto log = changes(loop.run(0.005, 2.0));  // samples at 0, 0.2, ..., 2.0 s: 11 commands
   ASSERT_EQ(loop.recorder.samples().size(), 11u);
-  // The last command is issued at the final tick, after which nothing is stepped.
-  ASSERT_EQ(log.size(), 10u);
+  // Command 0 (u1 = 0) is in force from the start; commands 1 .. 9 take effect one actuation tick
+  // after their sample; the last is issued at the final tick, after which nothing is stepped.
+  ASSERT_EQ(log.size(), 9u);
   for (std::size_t k = 0; k < log.size(); ++k) {
-    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k)) << "command " << k;
-    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k) + 5) << "command " << k;
+    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k + 1)) << "command " << k + 1;
+    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k + 1) + 5) << "command " << k + 1;
   }
 }
 
@@ -80,12 +98,12 @@ TEST(Simulator, ALatencyOfAWholeSamplePeriodDelaysEveryCommandWithoutLosingOne) 
   // k + 1 is issued: it must still take effect (were it overwritten by command k + 1, the plant
   // would never receive a command at all).
   Loop loop;
-  const auto log = loop.run(0.2, 2.0);
-  // Commands 0 .. 8 take effect at 0.2 .. 1.8 s; command 9 would at 2.0 s, where the run ends.
-  ASSERT_EQ(log.size(), 9u);
+  const auto log = changes(loop.run(0.2, 2.0));
+  // Commands 1 .. 8 take effect at 0.4 .. 1.8 s; command 9 would at 2.0 s, where the run ends.
+  ASSERT_EQ(log.size(), 8u);
   for (std::size_t k = 0; k < log.size(); ++k) {
-    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k)) << "command " << k;
-    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k + 1)) << "command " << k;
+    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k + 1)) << "command " << k + 1;
+    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k + 2)) << "command " << k + 1;
   }
 }
 

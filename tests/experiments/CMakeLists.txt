@@ -34,7 +34,8 @@ add_library(test_old_plugin MODULE plugins/hold_plugin.cc)
 target_link_libraries(test_old_plugin PRIVATE ft_plugin)
 target_compile_definitions(test_old_plugin PRIVATE FIELDTRACK_PLUGIN_BUILT_AGAINST="0.0.1-test")
 add_library(test_not_a_plugin MODULE plugins/not_a_plugin.cc)
-ft_add_test(plugin_test SOURCES plugin_test.cc LIBS ft_experiments nlohmann_json::nlohmann_json)
+ft_add_test(plugin_test SOURCES plugin_test.cc batch_test_support.cc
+            LIBS ft_experiments nlohmann_json::nlohmann_json)
 target_compile_definitions(plugin_test PRIVATE
   FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>"
   HOLD_PLUGIN="$<TARGET_FILE:test_hold_plugin>"

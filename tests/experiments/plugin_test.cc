@@ -3,14 +3,12 @@
 // written.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "batch_test_support.h"
 #include "controller/controller_registry.h"
 #include "experiments/plugin.h"
 #include "experiments/run.h"
@@ -20,24 +18,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result fieldtrack(const std::string& args) {
-  const std::string cmd = std::string(FIELDTRACK_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using ft::testing::fieldtrack;
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / name;
-  fs::remove_all(d);
+  const fs::path d = ft::testing::freshDir(name);
+  fs::remove_all(d);  // a directory the command must not create
   return d;
 }
 
@@ -50,7 +35,7 @@ int lines(const std::string& s) {
 /// A bad plug-in stops the command before anything is written, with one line naming the file.
 void expectRefused(const std::string& plugin, const std::string& why, const std::string& name) {
   const fs::path out = tempDir("ft_plugin_" + name);
-  const Result r =
+  const auto r =
       fieldtrack("run --plugin " + plugin + " --set plant=kinematic --out " + out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(lines(r.output), 1) << r.output;
@@ -75,7 +60,7 @@ TEST(Plugin, ALibraryWithoutTheEntryPointsIsNamedNoPlugin) {
 
 TEST(Plugin, APluginBuiltAgainstAnotherVersionIsRefusedNamingBothVersions) {
   const fs::path out = tempDir("ft_plugin_old");
-  const Result r = fieldtrack(std::string("keys --plugin ") + OLD_PLUGIN);
+  const auto r = fieldtrack(std::string("keys --plugin ") + OLD_PLUGIN);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(lines(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("built against fieldtrack 0.0.1-test"), std::string::npos) << r.output;
@@ -85,18 +70,18 @@ TEST(Plugin, APluginBuiltAgainstAnotherVersionIsRefusedNamingBothVersions) {
 }
 
 TEST(Plugin, KeysListsThePluginsKeysOnlyWhenItIsLoaded) {
-  const Result with = fieldtrack(std::string("keys --plugin ") + HOLD_PLUGIN);
+  const auto with = fieldtrack(std::string("keys --plugin ") + HOLD_PLUGIN);
   ASSERT_EQ(with.exit_code, 0) << with.output;
   EXPECT_NE(with.output.find("test_hold.speed_mps"), std::string::npos);
   EXPECT_NE(with.output.find("nmpc|pure_pursuit|stanley|lqr|test_hold"), std::string::npos);
-  const Result without = fieldtrack("keys");
+  const auto without = fieldtrack("keys");
   ASSERT_EQ(without.exit_code, 0);
   EXPECT_EQ(without.output.find("test_hold"), std::string::npos);
 }
 
 TEST(Plugin, ARunWithThePluginsControllerRecordsThePlugin) {
   const fs::path out = tempDir("ft_plugin_run");
-  const Result r = fieldtrack(std::string("run --plugin ") + HOLD_PLUGIN +
+  const auto r = fieldtrack(std::string("run --plugin ") + HOLD_PLUGIN +
                               " --set plant=kinematic --set controller=test_hold"
                               " --set test_hold.speed_mps=1.25 --set duration_s=10 --out " +
                               out.string());
@@ -118,7 +103,7 @@ TEST(Plugin, ARunWithThePluginsControllerRecordsThePlugin) {
 
 TEST(Plugin, WithoutThePluginItsControllerIsAnErrorThatSaysSo) {
   const fs::path out = tempDir("ft_plugin_absent");
-  const Result r = fieldtrack("run --set controller=test_hold --out " + out.string());
+  const auto r = fieldtrack("run --set controller=test_hold --out " + out.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("'controller'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
@@ -126,7 +111,7 @@ TEST(Plugin, WithoutThePluginItsControllerIsAnErrorThatSaysSo) {
 
 TEST(Plugin, ABatchRunsThePluginsControllerBesideTheNmpc) {
   const fs::path out = tempDir("ft_plugin_batch");
-  const Result r = fieldtrack(std::string("batch --plugin ") + HOLD_PLUGIN +
+  const auto r = fieldtrack(std::string("batch --plugin ") + HOLD_PLUGIN +
                               " --set plant=kinematic --set duration_s=10 --runs 1 --jobs 2"
                               " --vary controller=nmpc,test_hold --out " +
                               out.string());

@@ -8,26 +8,28 @@ namespace {
 constexpr double kDt_s = 0.001;
 constexpr double kPeriod_s = 0.005;
 
-// The PID sees the wheel speed only on actuation ticks: a reading between them changes nothing
-// until the next one.
-TEST(ActuationTest, ThePidRunsOnlyOnActuationTicks) {
+// The PID sees the wheel speed only on actuation ticks (Plant::actuate): between them the torque
+// follows the last update, whatever the wheels do.
+TEST(ActuationTest, ThePidUpdatesOnlyOnActuationTicks) {
   Actuation a(DrivelineOptions{}, SteeringOptions{}, kPeriod_s, 0.0),
       b(DrivelineOptions{}, SteeringOptions{}, kPeriod_s, 0.0);
-  a.command(Command{1.0, 0.0});
-  b.command(Command{1.0, 0.0});
-  for (int tick = 0; tick < 5; ++tick) {
-    const double speed_b = tick == 0 ? 0.0 : 0.8;
-    EXPECT_EQ(a.advance(kDt_s, 0.0), b.advance(kDt_s, speed_b)) << tick;
-  }
-  EXPECT_NE(a.advance(kDt_s, 0.0), b.advance(kDt_s, 0.8));
+  a.tick(Command{1.0, 0.0}, 0.0);
+  b.tick(Command{1.0, 0.0}, 0.0);
+  for (int tick = 0; tick < 5; ++tick) EXPECT_EQ(a.advance(kDt_s), b.advance(kDt_s)) << tick;
+  // The next actuation tick reads different wheel speeds: the torques part.
+  a.tick(Command{1.0, 0.0}, 0.0);
+  b.tick(Command{1.0, 0.0}, 0.8);
+  EXPECT_NE(a.advance(kDt_s), b.advance(kDt_s));
 }
 
 TEST(ActuationTest, BrakingStopsTheTorqueAndTheSteering) {
   Actuation a(DrivelineOptions{}, SteeringOptions{}, kPeriod_s, 0.1);
   Command c{1.0, 0.5};
   c.brake = true;
-  a.command(c);
-  for (int tick = 0; tick < 50; ++tick) EXPECT_EQ(a.advance(kDt_s, 0.0), 0.0);
+  for (int tick = 0; tick < 50; ++tick) {
+    if (tick % 5 == 0) a.tick(c, 0.0);
+    EXPECT_EQ(a.advance(kDt_s), 0.0);
+  }
   EXPECT_TRUE(a.brake());
   EXPECT_DOUBLE_EQ(a.steeringAngle_rad(), 0.1);
 }
@@ -35,8 +37,10 @@ TEST(ActuationTest, BrakingStopsTheTorqueAndTheSteering) {
 TEST(ActuationTest, ANeutralDriveGivesNoTorque) {
   Actuation a(DrivelineOptions{}, SteeringOptions{}, kPeriod_s, 0.0);
   a.setDriveEngaged(false);
-  a.command(Command{1.0, 0.0});
-  for (int tick = 0; tick < 20; ++tick) EXPECT_EQ(a.advance(kDt_s, 0.0), 0.0);
+  for (int tick = 0; tick < 20; ++tick) {
+    if (tick % 5 == 0) a.tick(Command{1.0, 0.0}, 0.0);
+    EXPECT_EQ(a.advance(kDt_s), 0.0);
+  }
 }
 
 }  // namespace

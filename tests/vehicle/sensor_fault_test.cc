@@ -105,8 +105,10 @@ TEST(ScalarSensorFault, BulletTractorReportsItsFaultySensors) {
     } else {
       EXPECT_NEAR(y.u1_mps, t.u1_mps + 0.3, 1e-12) << "sample " << k;
     }
-    p.actuate(Command{0.3 * k, 0.05, false});
-    for (int i = 0; i < 200; ++i) p.step(1e-3);
+    for (int i = 0; i < 200; ++i) {
+      if (i % 5 == 0) p.actuate(Command{0.3 * k, 0.05, false});  // the 5 ms actuation ticks
+      p.step(1e-3);
+    }
   }
   // The tractor accelerated through the window, so a stuck reading differs from the truth.
   EXPECT_GT(std::abs(p.truth().u1_mps + 0.3 - stuck_at), 0.5);
