@@ -31,13 +31,10 @@ grep -qF "[$(realpath "$plugin")]" "$work/components.txt" ||
 
 "$fieldtrack" batch --plugin "$plugin" --set plant=kinematic --set duration_s=60 --runs 2 \
   --jobs 2 --vary controller=nmpc,carrot --out "$work/batch" > "$work/batch.log"
-python3 - "$work/batch/batch_summary.json" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-alts = {a["label"]: a for a in s["alternatives"]}
-for name in ("controller=nmpc", "controller=carrot"):
-    a = alts[name]
-    assert a["ok"] == 2, (name, a["ok"])
-print("batch beside the NMPC:", ", ".join(sorted(alts)))
-PY
+# Both alternatives complete on both seeds (the batch's summary lines, from batch_summary.json).
+for alternative in controller=nmpc controller=carrot; do
+  grep -q "^  $alternative: 2 ok;" "$work/batch.log" ||
+    { echo "FAIL: $alternative did not complete on both seeds:"; cat "$work/batch.log"; exit 1; }
+done
+[ -f "$work/batch/batch_summary.json" ] || { echo "FAIL: no batch_summary.json"; exit 1; }
 echo "plug-in example: installed, built out of tree, loaded, batch of 4 runs complete"
