@@ -42,6 +42,7 @@ LqrDesign designLqr(const LqrOptions& o, double v_mps, double mu, double delta_f
       break;
     }
   }
+  d.iterations = std::min(d.iterations, o.riccati_iterations_max);
   const Eigen::Vector3d PB = P * d.B_d;
   d.K = (PB.transpose() * d.A_d) / (r + d.B_d.dot(PB));
   d.P = P;
@@ -74,8 +75,7 @@ Command LqrController::feedback(const Estimate& e, double t_s) {
       std::clamp((-o_.steer_angle_max_rad - delta) / T, -o_.steer_rate_max_radps, 0.0);
   Command c;
   c.u2_radps = std::clamp(-d.K.dot(xi), down, up);
-  c.u1_mps =
-      progressSpeedCommand(target, here.s_m, kappa, o_.progress_gain_1ps, o_.speed_max_mps);
+  c.u1_mps = progressSpeedCommand(target, here.s_m, kappa, o_.progress_gain_1ps, o_.speed_max_mps);
   if (!std::isfinite(c.u1_mps) || !std::isfinite(c.u2_radps)) c = Command{0.0, 0.0, true};
   health_.plan_max_abs_delta_rad = std::abs(delta_ff);
   health_.plan_max_abs_u2_radps = std::abs(c.u2_radps);

@@ -6,8 +6,8 @@
 // are all read from the registries, so a component added in one place is known everywhere.
 //
 // Built-in components are listed in one registration file per kind (e.g.
-// controller/controller_registry.cc); a plug-in adds its own through engine/plugin.h before any
-// scenario is built.
+// controller/controller_registry.cc); a plug-in adds its own through experiments/plugin.h before
+// any scenario is built.
 
 #include <algorithm>
 #include <cstdint>
@@ -56,6 +56,15 @@ class ComponentRegistry {
                              " and " + entry.origin + ")");
     }
     entries_.push_back(std::move(entry));
+    ++componentGeneration();
+  }
+
+  /// Removes every component registered from `origin` (a plug-in whose registration failed).
+  void removeOrigin(const std::string& origin) {
+    const auto end = std::remove_if(entries_.begin(), entries_.end(),
+                                    [&](const Entry& e) { return e.origin == origin; });
+    if (end == entries_.end()) return;
+    entries_.erase(end, entries_.end());
     ++componentGeneration();
   }
 

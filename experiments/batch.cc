@@ -90,6 +90,12 @@ void compareManifests(const fs::path& path, const Json& found, const Json& wante
                               joined(found.value("vary", Json::array())) + "; this command has " +
                               joined(wanted["vary"]) + advice);
     }
+    if (found.value("plugins", Json::array()) != wanted["plugins"]) {
+      throw ScenarioError(where, "",
+                          "this batch directory holds a batch with the plug-ins " +
+                              found.value("plugins", Json::array()).dump() +
+                              "; this command loads " + wanted["plugins"].dump() + advice);
+    }
     const Json found_scenario = found.value("scenario", Json::object());
     for (const auto& [key, value] : wanted["scenario"].items()) {
       const std::string was =

@@ -37,7 +37,8 @@ void addPluginOption(CLI::App* app, std::vector<std::string>& plugins) {
 void addScenarioOptions(CLI::App* app, ScenarioArgs& a) {
   addPluginOption(app, a.plugins);
   app->add_option("scenario", a.file, "scenario YAML file (default: the built-in paper scenario)");
-  app->add_option("--preset", a.preset, "preset: paper, dry, mud, hard");
+  app->add_option("--preset", a.preset,
+                  "preset: paper, dry, mud, hard, kinematic (fieldtrack keys lists them)");
   app->add_option("--set", a.sets, "override a scenario key: --set key=value (repeatable)")
       ->allow_extra_args(false);
   a.seed_option = app->add_option("--seed", a.seed, "random seed (same as --set seed=N)");
@@ -153,6 +154,7 @@ struct DirCommand {
   CLI::App* app = nullptr;
   std::string dir;
   VideoArgs video;
+  std::vector<std::string> plugins;  ///< `video` rebuilds the field from the run's scenario
 };
 
 void add(CLI::App& root, DirCommand& figures, DirCommand& video) {
@@ -163,6 +165,7 @@ void add(CLI::App& root, DirCommand& figures, DirCommand& video) {
       "video", "render the video of a recorded run (DIR/video.mp4) from its files");
   video.app->add_option("dir", video.dir, "run directory")->required();
   addVideoOptions(video.app, video.video);
+  addPluginOption(video.app, video.plugins);
 }
 
 int executeFigures(const DirCommand& c) {
@@ -278,7 +281,7 @@ struct Commands {
   void loadPlugins() const {
     for (const std::vector<std::string>* list :
          {&run.scenario.plugins, &bench.scenario.plugins, &tune.scenario.plugins,
-          &batch.scenario.plugins, &keys.plugins, &components.plugins}) {
+          &batch.scenario.plugins, &keys.plugins, &components.plugins, &video.plugins}) {
       for (const std::string& p : *list) ft::loadPlugin(p);
     }
   }

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "experiments/scenario.h"
+
 namespace ft {
 namespace {
 
@@ -33,9 +35,16 @@ class Host final : public PluginHost {
   LoadedPlugin& record_;
 };
 
-std::vector<LoadedPlugin>& plugins() {
-  static std::vector<LoadedPlugin> loaded;
+std::deque<LoadedPlugin>& plugins() {
+  static std::deque<LoadedPlugin> loaded;
   return loaded;
+}
+
+void removeComponentsOf(const std::string& origin) {
+  plantRegistry().removeOrigin(origin);
+  estimatorRegistry().removeOrigin(origin);
+  controllerRegistry().removeOrigin(origin);
+  referenceRegistry().removeOrigin(origin);
 }
 
 template <class Fn>
@@ -50,7 +59,7 @@ Fn symbol(void* handle, const char* name, const std::string& path) {
 
 }  // namespace
 
-const std::vector<LoadedPlugin>& loadedPlugins() { return plugins(); }
+const std::deque<LoadedPlugin>& loadedPlugins() { return plugins(); }
 
 const LoadedPlugin& loadPlugin(const std::string& path) {
   std::error_code ec;
@@ -81,7 +90,9 @@ const LoadedPlugin& loadPlugin(const std::string& path) {
   Host host(absolute, record);
   try {
     register_fn(host);
+    scenarioKeys();  // rebuilds and checks the key table with the plug-in's keys
   } catch (const std::exception& e) {
+    removeComponentsOf(absolute);
     throw PluginError("plug-in " + path + ": its registration failed: " + e.what());
   }
   plugins().push_back(std::move(record));

@@ -15,6 +15,7 @@
 // plug-in uses (Reference, the key builders, ...) are resolved against the fieldtrack executable
 // that loads it, so it links no fieldtrack library of its own.
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -52,11 +53,14 @@ struct LoadedPlugin {
 };
 
 /// Loads the plug-in at `path` and registers its components (a second load of the same file is a
-/// no-op). Call before any Scenario is made. Throws PluginError.
+/// no-op). Call before any Scenario is made. All or nothing: when its registration throws, a name
+/// is taken, or its keys break the key table (a key declared unlike the built-in of that name, a
+/// bad unit or doc), every component it added is removed again and PluginError names the file and
+/// the reason. The reference stays valid.
 const LoadedPlugin& loadPlugin(const std::string& path);
 
 /// The plug-ins loaded so far, in load order.
-const std::vector<LoadedPlugin>& loadedPlugins();
+const std::deque<LoadedPlugin>& loadedPlugins();
 
 }  // namespace ft
 

@@ -203,6 +203,16 @@ std::string_view numberBody(const std::string& text) {
                           ", found " + found + tail);
 }
 
+/// What follows an unknown choice: the nearest choices, or, for the keys that select a component,
+/// where a component from a plug-in comes from.
+std::string enumTail(const KeySpec& k, const std::string& text) {
+  const std::string near = didYouMean(closest(text, k.choices, false));
+  const bool selects_component = k.name == "plant" || k.name == "estimator" ||
+                                 k.name == "controller" || k.name == "reference.kind";
+  if (!near.empty() || !selects_component) return near;
+  return " (a plug-in's component needs --plugin FILE)";
+}
+
 /// The value of `text` for key `k`; relative kPath names resolve against `base_dir`.
 Value parseValue(const KeySpec& k, const std::string& text, const std::string& where,
                  const std::string& base_dir) {
@@ -252,7 +262,7 @@ Value parseValue(const KeySpec& k, const std::string& text, const std::string& w
     }
     case KeyType::kEnum:
       if (std::find(k.choices.begin(), k.choices.end(), text) != k.choices.end()) return text;
-      throwExpects(k, where, false, quoted(text), didYouMean(closest(text, k.choices, false)));
+      throwExpects(k, where, false, quoted(text), enumTail(k, text));
   }
   throw std::logic_error("parseValue: unhandled key type");
 }

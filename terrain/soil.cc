@@ -1,6 +1,7 @@
 #include "terrain/soil.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace ft {
@@ -142,6 +143,10 @@ SoilRegistry& soilRegistry() {
 }
 
 SoilTable soilTableFrom(const ScenarioReader& sc) {
+  if (soilRegistry().entries().size() != static_cast<std::size_t>(kSoilTypes)) {
+    throw std::logic_error("soil registry: the terrain's soil map holds the " +
+                           std::to_string(kSoilTypes) + " SoilType values; a soil is added there");
+  }
   SoilTable table;
   for (int i = 0; i < kSoilTypes; ++i) table[i] = soilRegistry().entries()[i].make(sc);
   return table;

@@ -43,7 +43,9 @@ SoilTable defaultSoilTable();
 
 /// The registry of soils: each soil's parameters are scenario keys soils.<name>.<parameter>,
 /// defaulting to its preset, so a user models their own field without recompiling. The registry
-/// holds the built-in soil types in SoilType order; the terrain's soil map stores that index.
+/// holds the built-in soil types in SoilType order and is closed: the terrain's soil map stores a
+/// SoilType, so a new soil is a new SoilType with its row in soil.cc's preset table (plug-ins
+/// register no soils).
 using SoilFactory = std::function<SoilParams(const ScenarioReader&)>;
 using SoilComponent = Component<SoilFactory>;
 using SoilRegistry = ComponentRegistry<SoilFactory>;

@@ -48,6 +48,7 @@ fieldtrack=$(cd "$(dirname "$fieldtrack")" && pwd)/$(basename "$fieldtrack")
 # The batch directory, made absolute: the tasks may start in another working directory.
 args=("$@")
 out=""
+out_index=0
 for ((i = 0; i < ${#args[@]}; ++i)); do
   case "${args[i]}" in
     --shard | --shard=* | --jobs | --jobs=* | --merge | --merge=*)
@@ -55,18 +56,26 @@ for ((i = 0; i < ${#args[@]}; ++i)); do
       exit 2 ;;
     --out)
       [ $((i + 1)) -lt ${#args[@]} ] || usage
-      mkdir -p "${args[i + 1]}"
-      args[i + 1]=$(cd "${args[i + 1]}" && pwd)
-      out=${args[i + 1]} ;;
-    --plugin)
+      out=${args[i + 1]}
+      out_index=$((i + 1)) ;;
+    --plugin | --plugin=*)
       # Made absolute too; the plug-in must be readable where the tasks run.
-      [ $((i + 1)) -lt ${#args[@]} ] || usage
-      [ -f "${args[i + 1]}" ] || { echo "submit_batch.sh: no plug-in file '${args[i + 1]}'" >&2; exit 2; }
-      args[i + 1]=$(cd "$(dirname "${args[i + 1]}")" && pwd)/$(basename "${args[i + 1]}") ;;
+      if [ "${args[i]}" = --plugin ]; then
+        [ $((i + 1)) -lt ${#args[@]} ] || usage
+        args[i]=--plugin=${args[i + 1]}
+        unset 'args[i + 1]'
+        args=("${args[@]}")
+      fi
+      file=${args[i]#--plugin=}
+      [ -f "$file" ] || { echo "submit_batch.sh: no plug-in file '$file'" >&2; exit 2; }
+      args[i]=--plugin=$(cd "$(dirname "$file")" && pwd)/$(basename "$file") ;;
   esac
 done
 [ -n "$out" ] || { echo "submit_batch.sh: the batch arguments need --out DIR" >&2; exit 2; }
+# Created only now that every argument checked out.
 mkdir -p "$out/slurm"
+out=$(cd "$out" && pwd)
+args[out_index]=$out
 
 # shellcheck disable=SC2086  # sbatch_options is a list of words
 array_id=$(sbatch --parsable $sbatch_options --array="1-$shards" --cpus-per-task="$cpus" \

@@ -35,12 +35,13 @@ class NullEstimator : public Estimator {
   void prepare(const Command&) override {}
 };
 
-/// Issues command k (u1 = k) at the k-th sample, so each actuation names its sample.
+/// Issues command k (u1 = k + 1) at the k-th sample, so each actuation names its sample and no
+/// command looks like the zero command in force before the first arrives.
 class CountingController : public Controller {
  public:
   std::string name() const override { return "counting"; }
   Command feedback(const Estimate&, double) override {
-    return Command{static_cast<double>(issued_++), 0.0, false};
+    return Command{static_cast<double>(++issued_), 0.0, false};
   }
   void prepare(double) override {}
 
@@ -84,12 +85,11 @@ TEST(Simulator, EachCommandTakesEffectAtTheNextActuationTick) {
   Loop loop;
   const auto log = changes(loop.run(0.005, 2.0));  // samples at 0, 0.2, ..., 2.0 s: 11 commands
   ASSERT_EQ(loop.recorder.samples().size(), 11u);
-  // Command 0 (u1 = 0) is in force from the start; commands 1 .. 9 take effect one actuation tick
-  // after their sample; the last is issued at the final tick, after which nothing is stepped.
-  ASSERT_EQ(log.size(), 9u);
+  // The last command is issued at the final tick, after which nothing is stepped.
+  ASSERT_EQ(log.size(), 10u);
   for (std::size_t k = 0; k < log.size(); ++k) {
-    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k + 1)) << "command " << k + 1;
-    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k + 1) + 5) << "command " << k + 1;
+    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k + 1)) << "command " << k;
+    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k) + 5) << "command " << k;
   }
 }
 
@@ -99,11 +99,11 @@ TEST(Simulator, ALatencyOfAWholeSamplePeriodDelaysEveryCommandWithoutLosingOne) 
   // would never receive a command at all).
   Loop loop;
   const auto log = changes(loop.run(0.2, 2.0));
-  // Commands 1 .. 8 take effect at 0.4 .. 1.8 s; command 9 would at 2.0 s, where the run ends.
-  ASSERT_EQ(log.size(), 8u);
+  // Commands 0 .. 8 take effect at 0.2 .. 1.8 s; command 9 would at 2.0 s, where the run ends.
+  ASSERT_EQ(log.size(), 9u);
   for (std::size_t k = 0; k < log.size(); ++k) {
-    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k + 1)) << "command " << k + 1;
-    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k + 2)) << "command " << k + 1;
+    EXPECT_EQ(log[k].u1_mps, static_cast<double>(k + 1)) << "command " << k;
+    EXPECT_EQ(log[k].tick, 200L * static_cast<long>(k + 1)) << "command " << k;
   }
 }
 

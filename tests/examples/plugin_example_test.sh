@@ -16,6 +16,20 @@ if grep -rlF -e "$build" -e "$source" "$prefix/lib/cmake" "$prefix/include"; the
   exit 1
 fi
 
+# A plug-in may call any function of the installed libraries: each of their objects must be in the
+# installed executable, which exports its symbols.
+nm -D --defined-only "$prefix/bin/fieldtrack" | awk '{print $3}' | sort -u > "$work/exported.txt"
+mkdir -p "$work/objects"
+for lib in "$prefix"/lib/libft_*.a; do
+  (cd "$work/objects" && rm -f ./*.o && ar x "$lib")
+  for o in "$work/objects"/*.o; do
+    nm --defined-only -g "$o" | awk '$2 == "T" || $2 == "W" {print $3}' > "$work/defined.txt"
+    [ -s "$work/defined.txt" ] || continue
+    grep -qxFf "$work/defined.txt" "$work/exported.txt" ||
+      { echo "FAIL: $(basename "$lib") $(basename "$o") is not in the executable"; exit 1; }
+  done
+done
+
 cmake -S "$source/examples/plugin_controller" -B "$work/carrot" -DCMAKE_PREFIX_PATH="$prefix" \
   > "$work/configure.log"
 cmake --build "$work/carrot" > "$work/build.log"

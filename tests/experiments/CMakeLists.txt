@@ -34,16 +34,20 @@ add_library(test_old_plugin MODULE plugins/hold_plugin.cc)
 target_link_libraries(test_old_plugin PRIVATE ft_plugin)
 target_compile_definitions(test_old_plugin PRIVATE FIELDTRACK_PLUGIN_BUILT_AGAINST="0.0.1-test")
 add_library(test_not_a_plugin MODULE plugins/not_a_plugin.cc)
+add_library(test_bad_key_plugin MODULE plugins/bad_key_plugin.cc)
+target_link_libraries(test_bad_key_plugin PRIVATE ft_plugin)
 ft_add_test(plugin_test SOURCES plugin_test.cc batch_test_support.cc
             LIBS ft_experiments nlohmann_json::nlohmann_json)
 target_compile_definitions(plugin_test PRIVATE
   FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>"
   HOLD_PLUGIN="$<TARGET_FILE:test_hold_plugin>"
   OLD_PLUGIN="$<TARGET_FILE:test_old_plugin>"
-  NOT_A_PLUGIN="$<TARGET_FILE:test_not_a_plugin>")
+  NOT_A_PLUGIN="$<TARGET_FILE:test_not_a_plugin>"
+  BAD_KEY_PLUGIN="$<TARGET_FILE:test_bad_key_plugin>")
 # The test loads the plug-in into itself too, so it exports the symbols a plug-in uses.
 set_target_properties(plugin_test PROPERTIES ENABLE_EXPORTS ON)
-add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_not_a_plugin)
+add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_not_a_plugin
+                 test_bad_key_plugin)
 ft_add_test(registry_test SOURCES registry_test.cc LIBS ft_experiments)
 ft_add_test(outputs_doc_test SOURCES outputs_doc_test.cc LIBS ft_experiments)
 target_compile_definitions(outputs_doc_test PRIVATE FIELDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

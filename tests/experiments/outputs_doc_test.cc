@@ -44,7 +44,10 @@ TEST(OutputsDoc, SamplesCsvColumnsAreDocumentedInOrderWithTheirUnits) {
   for (std::size_t i = 0; i < code.size(); ++i) {
     EXPECT_EQ(doc[i].name, code[i].name) << "column " << i + 1;
     const std::string unit = code[i].unit;
-    if (!unit.empty()) {
+    if (unit.empty()) {  // dimensionless, a count, a label or a flag
+      EXPECT_TRUE(doc[i].unit == "–" || doc[i].unit == "0/1")
+          << code[i].name << ": " << doc[i].unit;
+    } else {
       EXPECT_EQ(doc[i].unit, unit) << code[i].name;
     }
   }

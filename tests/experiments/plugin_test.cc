@@ -69,6 +69,15 @@ TEST(Plugin, APluginBuiltAgainstAnotherVersionIsRefusedNamingBothVersions) {
   expectRefused(OLD_PLUGIN, "0.0.1-test", "old");
 }
 
+TEST(Plugin, APluginWhoseKeyClashesWithABuiltInIsRefusedWhole) {
+  expectRefused(BAD_KEY_PLUGIN, "'nmpc.horizon' is declared by", "badkey");
+  // In one process: the refusal leaves no component behind, and the key table works.
+  EXPECT_THROW(ft::loadPlugin(BAD_KEY_PLUGIN), ft::PluginError);
+  EXPECT_EQ(ft::controllerRegistry().find("test_bad"), nullptr);
+  EXPECT_EQ(ft::Scenario::defaults().getInt("nmpc.horizon"), 15);
+  EXPECT_TRUE(ft::loadedPlugins().empty());
+}
+
 TEST(Plugin, KeysListsThePluginsKeysOnlyWhenItIsLoaded) {
   const auto with = fieldtrack(std::string("keys --plugin ") + HOLD_PLUGIN);
   ASSERT_EQ(with.exit_code, 0) << with.output;
@@ -82,9 +91,9 @@ TEST(Plugin, KeysListsThePluginsKeysOnlyWhenItIsLoaded) {
 TEST(Plugin, ARunWithThePluginsControllerRecordsThePlugin) {
   const fs::path out = tempDir("ft_plugin_run");
   const auto r = fieldtrack(std::string("run --plugin ") + HOLD_PLUGIN +
-                              " --set plant=kinematic --set controller=test_hold"
-                              " --set test_hold.speed_mps=1.25 --set duration_s=10 --out " +
-                              out.string());
+                            " --set plant=kinematic --set controller=test_hold"
+                            " --set test_hold.speed_mps=1.25 --set duration_s=10 --out " +
+                            out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   nlohmann::json j;
   std::ifstream(out / "summary.json") >> j;
@@ -106,15 +115,16 @@ TEST(Plugin, WithoutThePluginItsControllerIsAnErrorThatSaysSo) {
   const auto r = fieldtrack("run --set controller=test_hold --out " + out.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("'controller'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("needs --plugin FILE"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Plugin, ABatchRunsThePluginsControllerBesideTheNmpc) {
   const fs::path out = tempDir("ft_plugin_batch");
   const auto r = fieldtrack(std::string("batch --plugin ") + HOLD_PLUGIN +
-                              " --set plant=kinematic --set duration_s=10 --runs 1 --jobs 2"
-                              " --vary controller=nmpc,test_hold --out " +
-                              out.string());
+                            " --set plant=kinematic --set duration_s=10 --runs 1 --jobs 2"
+                            " --vary controller=nmpc,test_hold --out " +
+                            out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   nlohmann::json s;
   std::ifstream(out / "batch_summary.json") >> s;
@@ -126,6 +136,8 @@ TEST(Plugin, LoadingRegistersTheComponentAndAScenarioMadeBeforeIsRefused) {
   const ft::Scenario before = ft::Scenario::defaults();
   const ft::LoadedPlugin& p = ft::loadPlugin(HOLD_PLUGIN);
   EXPECT_EQ(&ft::loadPlugin(HOLD_PLUGIN), &p);  // a second load is a no-op
+  EXPECT_THROW(ft::loadPlugin(OLD_PLUGIN), ft::PluginError);
+  EXPECT_EQ(ft::loadedPlugins().size(), 1u);
   ASSERT_NE(ft::controllerRegistry().find("test_hold"), nullptr);
   EXPECT_EQ(ft::controllerRegistry().find("test_hold")->origin, p.path);
   EXPECT_THROW(before.getInt("seed"), std::logic_error);

@@ -53,9 +53,9 @@ class Fixed final : public Controller {
   void prepare(double) override {}
 };
 
-ControllerComponent fixedComponent(double default_speed) {
+ControllerComponent fixedComponent(const std::string& name, double default_speed) {
   ControllerComponent c;
-  c.name = "fixed";
+  c.name = name;
   c.description = "test: a fixed command";
   c.keys = {keys::real("fixed.speed_mps", "m/s", default_speed, keys::closed(0, 2), "test key")};
   c.make = [](const ScenarioReader&, const ControllerContext&) -> std::unique_ptr<Controller> {
@@ -65,7 +65,7 @@ ControllerComponent fixedComponent(double default_speed) {
 }
 
 TEST(Registry, AControllerRegisteredLaterIsSelectableWithItsKeys) {
-  controllerRegistry().add(fixedComponent(0.5));
+  controllerRegistry().add(fixedComponent("fixed", 0.5));
   EXPECT_NE(Scenario::keysTable().find("fixed.speed_mps"), std::string::npos);
   Scenario sc = Scenario::defaults();
   sc.set("controller=fixed");
@@ -82,11 +82,14 @@ TEST(Registry, ANameRegisteredTwiceIsAProgrammingError) {
 }
 
 TEST(Registry, AKeyTwoComponentsDeclareDifferentlyIsAProgrammingError) {
-  controllerRegistry().add(fixedComponent(0.5));
-  ControllerComponent other = fixedComponent(0.7);
-  other.name = "fixed_too";
-  controllerRegistry().add(other);
+  ControllerComponent one = fixedComponent("fixed_one", 0.5),
+                      two = fixedComponent("fixed_two", 0.7);
+  one.origin = two.origin = "registry_test";
+  controllerRegistry().add(one);
+  controllerRegistry().add(two);
   EXPECT_THROW(scenarioKeys(), std::logic_error);
+  controllerRegistry().removeOrigin("registry_test");  // the table works again without them
+  EXPECT_NO_THROW(scenarioKeys());
 }
 
 TEST(Registry, TuneSearchesTheGainsTheControllerRegisters) {
