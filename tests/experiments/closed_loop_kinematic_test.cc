@@ -21,6 +21,9 @@ constexpr double kStripMeanTarget_m = 0.02;
 // 0.05 m target is stated in docs/results.md (the kinematic plant) and in docs/design.md's list of
 // deviations, not hidden here.
 constexpr double kHeadlandMeanBound_m = 0.065;
+// The paper's NMPC with the true state and no slip: 0.056 m in the headland turns is accepted as
+// the paper design's figure, asserted at that precision.
+constexpr double kPaperHeadlandMean_m = 0.0565;
 
 Scenario kinematicTruth(double kappa, double mu) {
   Scenario sc = Scenario::defaults();
@@ -47,7 +50,9 @@ void expectPaperAccuracy(const RunResult& r) {
 }
 
 TEST(ClosedLoopKinematic, PaperPatternWithoutSlipIsTrackedToCentimetres) {
-  expectPaperAccuracy(runScenario(kinematicTruth(1.0, 1.0)));
+  const RunResult r = runScenario(kinematicTruth(1.0, 1.0));
+  expectPaperAccuracy(r);
+  EXPECT_LT(r.metrics.time_error_true.headlands.mean, kPaperHeadlandMean_m);
 }
 
 TEST(ClosedLoopKinematic, PaperPatternWithKnownSlipIsTrackedAsWell) {

@@ -10,6 +10,7 @@ namespace ft {
 namespace {
 
 constexpr int kSeeds = 10;
+constexpr double kPaperMheStripMedian_m = 0.0625;
 
 Scenario paperSlip(int seed, bool fixed_params) {
   Scenario sc = Scenario::fromPreset("kinematic");
@@ -21,7 +22,7 @@ Scenario paperSlip(int seed, bool fixed_params) {
   return sc;
 }
 
-TEST(ClosedLoopMhe, NoAdaptationAblationIsWorseOnEverySeedAndTheMheKeepsItsBounds) {
+TEST(ClosedLoopMhe, MedianStripMeanIsThePaperDesignsAndTheAblationIsWorseOnEverySeed) {
   std::vector<double> adaptive, fixed;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     const RunResult a = runScenario(paperSlip(seed, false));
@@ -39,6 +40,9 @@ TEST(ClosedLoopMhe, NoAdaptationAblationIsWorseOnEverySeedAndTheMheKeepsItsBound
   std::sort(fixed.begin(), fixed.end());
   std::cout << "median strip mean: MHE-NMPC " << adaptive[kSeeds / 2] << " m, fixed-parameter "
             << fixed[kSeeds / 2] << " m\n";
+  // 0.062 m, accepted as the paper design's figure with its pinned weights and sensors, asserted
+  // at that precision.
+  EXPECT_LT(adaptive[kSeeds / 2], kPaperMheStripMedian_m);
 }
 
 }  // namespace
