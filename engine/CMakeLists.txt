@@ -1,6 +1,7 @@
 add_library(ft_engine
   csv_reader.cc
   file_io.cc
+  measurement_log.cc
   ocp/qp_kkt.cc
   ocp/qp_solver.cc
   random.cc
