@@ -15,12 +15,12 @@ std::string_view trimmed(std::string_view v) {
   return v.substr(first, v.find_last_not_of(" \t\r") - first + 1);
 }
 
-std::vector<std::string> splitFields(std::string_view line) {
-  std::vector<std::string> out;
+void splitFields(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   for (std::size_t start = 0;;) {
     const std::size_t comma = line.find(',', start);
-    out.emplace_back(trimmed(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) return out;
+    out.push_back(trimmed(line.substr(start, comma - start)));
+    if (comma == std::string_view::npos) return;
     start = comma + 1;
   }
 }
@@ -57,25 +57,37 @@ std::string CsvLines::where(std::size_t line, std::size_t column) const {
          ": ";
 }
 
+std::size_t forEachCsvLine(
+    std::string_view text,
+    const std::function<void(std::size_t line, const std::vector<std::string_view>& fields)>&
+        record) {
+  std::size_t lines = 0;
+  std::vector<std::string_view> fields;
+  for (std::size_t pos = 0; pos < text.size();) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++lines;
+    if (trimmed(line).empty()) continue;
+    splitFields(line, fields);
+    record(lines, fields);
+  }
+  return lines;
+}
+
 CsvLines parseCsv(const std::string& text, const std::string& source) {
   CsvLines out;
   out.source = source;
-  const std::string_view all(text);
-  for (std::size_t pos = 0; pos < all.size();) {
-    std::size_t end = all.find('\n', pos);
-    if (end == std::string_view::npos) end = all.size();
-    const std::string_view line = all.substr(pos, end - pos);
-    pos = end + 1;
-    ++out.lines;
-    if (trimmed(line).empty()) continue;
-    CsvRecord record{out.lines, splitFields(line)};
+  out.lines = forEachCsvLine(text, [&](std::size_t line, const std::vector<std::string_view>& f) {
+    CsvRecord record{line, std::vector<std::string>(f.begin(), f.end())};
     if (out.has_header) {
       out.rows.push_back(std::move(record));
     } else {
       out.header = std::move(record);
       out.has_header = true;
     }
-  }
+  });
   return out;
 }
 

@@ -6,6 +6,7 @@
 // and what a row must look like, is for the caller to check and say.
 
 #include <cstddef>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -39,6 +40,14 @@ struct CsvLines {
 
 /// Splits CSV text; `source` names it in errors. Never throws for the text's content.
 CsvLines parseCsv(const std::string& text, const std::string& source);
+
+/// The same split, one line at a time, for a text too large to hold split: calls
+/// `record(line, fields)` for each non-blank line, `line` 1-based, `fields` views into `text`
+/// valid during the call. Returns the number of lines, blank ones included.
+std::size_t forEachCsvLine(
+    std::string_view text,
+    const std::function<void(std::size_t line, const std::vector<std::string_view>& fields)>&
+        record);
 
 /// Reads (engine/file_io.h readFileText) and splits a file. Throws CsvError "PATH: cannot open the
 /// file: REASON" or "PATH: cannot read the file: REASON".

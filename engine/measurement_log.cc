@@ -1,5 +1,6 @@
 #include "engine/measurement_log.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -60,101 +61,96 @@ const std::vector<LogColumn>& measurementLogColumns() {
 MeasurementLog parseMeasurementLog(const std::string& text, const std::string& source) {
   const std::vector<LogColumn>& known = measurementLogColumns();
   static_assert(kColumnCount == 10, "the Col enum follows measurementLogColumns()");
-  const CsvLines csv = parseCsv(text, source);
-  if (!csv.has_header) {
-    throw MeasurementLogError(source + ": empty measurement log: expected a header row naming " +
-                              fieldList(known, Need::kRequired));
-  }
+  auto where = [&](std::size_t line, std::size_t column = 0) {
+    return source + ":" + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : "") +
+           ": ";
+  };
   const std::size_t tail_start = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
   if (text.find_first_not_of(" \t\r", tail_start) != std::string::npos) {
-    throw MeasurementLogError(csv.where(csv.lines) +
+    const auto last_line = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+    throw MeasurementLogError(where(last_line) +
                               "truncated last line: it has no line end (the file was cut off "
                               "while being written?)");
   }
 
-  // Header: each known column's field index; names unknown to the format are read past.
   MeasurementLog log;
   log.source = source;
-  std::vector<std::size_t> at(known.size(), SIZE_MAX);
-  std::map<std::string, std::size_t> seen;
-  for (std::size_t f = 0; f < csv.header.fields.size(); ++f) {
-    const std::string& name = csv.header.fields[f];
-    if (name.empty()) {
-      throw MeasurementLogError(csv.where(csv.header.line, f + 1) +
-                                "empty column name in the header");
-    }
-    if (const auto [it, fresh] = seen.emplace(name, f); !fresh) {
-      throw MeasurementLogError(csv.where(csv.header.line, f + 1) + "column '" + name +
-                                "' named twice (also column " + std::to_string(it->second + 1) +
-                                ")");
-    }
-    std::size_t c = 0;
-    while (c < known.size() && name != known[c].name) ++c;
-    if (c < known.size()) {
-      at[c] = f;
-    } else {
-      log.ignored_columns.push_back(name);
-    }
-  }
-  for (std::size_t c = 0; c < known.size(); ++c) {
-    if (known[c].need == Need::kRequired && at[c] == SIZE_MAX) {
-      throw MeasurementLogError(csv.where(csv.header.line) + "missing column '" + known[c].name +
-                                "' [" + known[c].unit + "]; a measurement log needs " +
-                                fieldList(known, Need::kRequired));
-    }
-  }
-  if ((at[kCmdU1] == SIZE_MAX) != (at[kCmdU2] == SIZE_MAX)) {
-    const std::size_t missing = at[kCmdU1] == SIZE_MAX ? kCmdU1 : kCmdU2;
-    throw MeasurementLogError(csv.where(csv.header.line) + "missing column '" +
-                              known[missing].name +
-                              "': the command is logged as both cmd_u1_mps and cmd_u2_radps or "
-                              "not at all");
-  }
-  log.has_command = at[kCmdU1] != SIZE_MAX;
+  std::vector<std::size_t> at(known.size(), SIZE_MAX);  // each known column's field index
+  std::size_t header_fields = 0;
 
-  log.samples.reserve(csv.rows.size());
-  for (const CsvRecord& row : csv.rows) {
-    if (row.fields.size() != csv.header.fields.size()) {
-      throw MeasurementLogError(
-          csv.where(row.line) + "expected " + std::to_string(csv.header.fields.size()) +
-          " fields as the header has, found " + std::to_string(row.fields.size()));
+  // Header: names unknown to the format are read past.
+  auto readHeader = [&](std::size_t line, const std::vector<std::string_view>& fields) {
+    header_fields = fields.size();
+    std::map<std::string_view, std::size_t> seen;
+    for (std::size_t f = 0; f < fields.size(); ++f) {
+      const std::string name(fields[f]);
+      if (name.empty()) throw MeasurementLogError(where(line, f + 1) + "empty column name");
+      if (const auto [it, fresh] = seen.emplace(fields[f], f); !fresh) {
+        throw MeasurementLogError(where(line, f + 1) + "column '" + name +
+                                  "' named twice (also column " + std::to_string(it->second + 1) +
+                                  ")");
+      }
+      std::size_t c = 0;
+      while (c < known.size() && name != known[c].name) ++c;
+      if (c < known.size()) {
+        at[c] = f;
+      } else {
+        log.ignored_columns.push_back(name);
+      }
     }
+    for (std::size_t c = 0; c < known.size(); ++c) {
+      if (known[c].need == Need::kRequired && at[c] == SIZE_MAX) {
+        throw MeasurementLogError(where(line) + "missing column '" + known[c].name + "' [" +
+                                  known[c].unit + "]; a measurement log needs " +
+                                  fieldList(known, Need::kRequired));
+      }
+    }
+    if ((at[kCmdU1] == SIZE_MAX) != (at[kCmdU2] == SIZE_MAX)) {
+      const std::size_t missing = at[kCmdU1] == SIZE_MAX ? kCmdU1 : kCmdU2;
+      throw MeasurementLogError(where(line) + "missing column '" + known[missing].name +
+                                "': the command is logged as both cmd_u1_mps and cmd_u2_radps "
+                                "or not at all");
+    }
+    log.has_command = at[kCmdU1] != SIZE_MAX;
+  };
+
+  auto readRow = [&](std::size_t line, const std::vector<std::string_view>& fields) {
+    if (fields.size() != header_fields) {
+      throw MeasurementLogError(where(line) + "expected " + std::to_string(header_fields) +
+                                " fields as the header has, found " +
+                                std::to_string(fields.size()));
+    }
+    auto refuse = [&](std::size_t c, const char* expected) {
+      throw MeasurementLogError(where(line, at[c] + 1) + "column '" + known[c].name +
+                                "': expected " + expected + ", found '" +
+                                std::string(fields[at[c]]) + "'");
+    };
     // The value of known column c; `absent` where the column is not in the log.
-    auto number = [&](std::size_t c, double absent, bool finite_only = true) {
+    auto number = [&](std::size_t c, double absent) {
       if (at[c] == SIZE_MAX) return absent;
-      const std::string& field = row.fields[at[c]];
       double v = 0.0;
-      if (!parseCsvNumber(field, v) || (finite_only && !std::isfinite(v))) {
-        throw MeasurementLogError(csv.where(row.line, at[c] + 1) + "column '" + known[c].name +
-                                  "': expected a finite number [" + known[c].unit + "], found '" +
-                                  field + "'");
+      if (!parseCsvNumber(fields[at[c]], v) || !std::isfinite(v)) {
+        refuse(c, (std::string("a finite number [") + known[c].unit + "]").c_str());
       }
       return v;
     };
     auto flag = [&](std::size_t c) {
       if (at[c] == SIZE_MAX) return false;
-      const std::string& field = row.fields[at[c]];
-      if (field != "0" && field != "1") {
-        throw MeasurementLogError(csv.where(row.line, at[c] + 1) + "column '" + known[c].name +
-                                  "': expected 0 or 1, found '" + field + "'");
-      }
-      return field == "1";
+      if (fields[at[c]] != "0" && fields[at[c]] != "1") refuse(c, "0 or 1");
+      return fields[at[c]] == "1";
     };
     LogSample s;
-    s.line = row.line;
+    s.line = line;
     s.y.t_s = number(kT, 0.0);
     s.y.gps_valid = flag(kGpsValid);
-    if (s.y.gps_valid) {
-      s.y.gps_W_m = Eigen::Vector2d(number(kGpsX, 0.0), number(kGpsY, 0.0));
-    } else {
+    for (const std::size_t c : {kGpsX, kGpsY}) {
       // An invalid fix is never weighed (its rows leave the MHE's cost and the EKF's update), but
       // a non-finite value would still poison the arithmetic: an empty or nan one reads as 0.
-      for (const std::size_t c : {kGpsX, kGpsY}) {
-        const std::string& field = row.fields[at[c]];
-        const double v = field.empty() ? 0.0 : number(c, 0.0, false);
-        if (std::isinf(v)) number(c, 0.0);  // throws: inf is no placeholder
-        s.y.gps_W_m(c == kGpsX ? 0 : 1) = std::isnan(v) ? 0.0 : v;
-      }
+      double v = 0.0;
+      const bool placeholder =
+          !s.y.gps_valid &&
+          (fields[at[c]].empty() || (parseCsvNumber(fields[at[c]], v) && std::isnan(v)));
+      s.y.gps_W_m(c == kGpsX ? 0 : 1) = placeholder ? 0.0 : number(c, 0.0);
     }
     s.y.delta_rad = number(kDelta, 0.0);
     s.y.u1_mps = number(kU1, 0.0);
@@ -165,18 +161,33 @@ MeasurementLog parseMeasurementLog(const std::string& text, const std::string& s
     if (!log.samples.empty()) {
       const LogSample& last = log.samples.back();
       if (s.y.t_s == last.y.t_s) {
-        throw MeasurementLogError(csv.where(row.line, at[kT] + 1) + "duplicate time stamp t_s " +
+        throw MeasurementLogError(where(line, at[kT] + 1) + "duplicate time stamp t_s " +
                                   formatDoubleExact(s.y.t_s) + " (also on line " +
                                   std::to_string(last.line) + ")");
       }
       if (s.y.t_s < last.y.t_s) {
-        throw MeasurementLogError(csv.where(row.line, at[kT] + 1) + "time goes backwards: t_s " +
+        throw MeasurementLogError(where(line, at[kT] + 1) + "time goes backwards: t_s " +
                                   formatDoubleExact(s.y.t_s) + " after " +
                                   formatDoubleExact(last.y.t_s) + " on line " +
                                   std::to_string(last.line) + " (rows must be in increasing time)");
       }
     }
     log.samples.push_back(s);
+  };
+
+  log.samples.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
+  bool have_header = false;
+  forEachCsvLine(text, [&](std::size_t line, const std::vector<std::string_view>& fields) {
+    if (have_header) {
+      readRow(line, fields);
+    } else {
+      readHeader(line, fields);
+      have_header = true;
+    }
+  });
+  if (!have_header) {
+    throw MeasurementLogError(source + ": empty measurement log: expected a header row naming " +
+                              fieldList(known, Need::kRequired));
   }
   return log;
 }

@@ -9,6 +9,7 @@ add_library(ft_experiments
   metrics.cc
   plugin.cc
   process_pool.cc
+  replay.cc
   report.cc
   run.cc
   run_directory.cc

@@ -9,6 +9,7 @@
 #include "experiments/batch.h"
 #include "experiments/bench.h"
 #include "experiments/plugin.h"
+#include "experiments/replay.h"
 #include "experiments/report.h"
 #include "experiments/run.h"
 #include "experiments/run_directory.h"
@@ -93,7 +94,7 @@ struct RunCommand {
   CLI::App* app = nullptr;
   ScenarioArgs scenario;
   std::string out_dir;
-  bool figures = false, video = false;
+  bool figures = false, video = false, log_measurements = false;
   VideoArgs video_args;  ///< the defaults of `fieldtrack video`
 };
 
@@ -103,16 +104,51 @@ void add(CLI::App& root, RunCommand& c) {
   c.app->add_option("--out", c.out_dir, "run directory to write")->required();
   c.app->add_flag("--figures", c.figures, "also write the paper's figures into DIR/figures");
   c.app->add_flag("--video", c.video, "also write the video into DIR/video.mp4 (from the record)");
+  c.app->add_flag("--log-measurements", c.log_measurements,
+                  "also write DIR/measurements.csv, what the estimator saw, for fieldtrack replay");
 }
 
 int execute(const RunCommand& c) {
   const ft::Scenario sc = resolveScenario(c.scenario);
   const ft::RunResult r = ft::runScenario(sc);
-  ft::writeRunDirectory(c.out_dir, sc, r);
+  ft::writeRunDirectory(c.out_dir, sc, r, ft::RunDirectoryOptions{c.log_measurements});
   if (c.figures) ft::writeRunFigures(c.out_dir);
   std::cout << ft::runReport(sc, r) << "wrote " << c.out_dir << "\n";
   // The video is rendered after the closed loop, from the files just written.
   if (c.video) makeVideo(c.out_dir, c.video_args);
+  return 0;
+}
+
+struct ReplayCommand {
+  CLI::App* app = nullptr;
+  std::string log;
+  ScenarioArgs scenario;
+  ft::ReplayOptions options;
+  std::string out_dir;
+};
+
+void add(CLI::App& root, ReplayCommand& c) {
+  c.app = root.add_subcommand(
+      "replay",
+      "run the scenario's estimator over a measurement log (a run's measurements.csv or a "
+      "tractor's log, docs/outputs.md) into a directory of a run's schema");
+  c.app->add_option("log", c.log, "measurement log (CSV)")->required();
+  addScenarioOptions(c.app, c.scenario);
+  c.app->add_option("--max-gap", c.options.max_gap_s,
+                    "longest stretch of missing rows filled with invalid-fix samples [s]")
+      ->check(CLI::Range(0.0, 3600.0));
+  c.app->add_option("--out", c.out_dir, "directory to write")->required();
+}
+
+int execute(const ReplayCommand& c) {
+  // Everything is read, checked and computed before DIR is touched.
+  const ft::Scenario sc = resolveScenario(c.scenario);
+  const ft::MeasurementLog log = ft::readMeasurementLog(c.log);
+  const ft::ReplayResult r = ft::replayLog(log, sc, c.options);
+  ft::writeReplayDirectory(c.out_dir, sc, r, log, c.log, c.scenario.file);
+  std::printf("replayed %zu rows (%d filled, %d invalid fixes) of %s through %s; wrote %s\n",
+              r.log_rows, r.filled_samples, r.invalid_fixes, c.log.c_str(),
+              r.run.estimator_name.c_str(), c.out_dir.c_str());
   return 0;
 }
 
@@ -262,6 +298,7 @@ int execute(const TuneCommand& c) {
 /// Every subcommand of the command line.
 struct Commands {
   RunCommand run;
+  ReplayCommand replay;
   BenchCommand bench;
   ListCommand keys, components;
   DirCommand figures, video;
@@ -270,6 +307,7 @@ struct Commands {
 
   explicit Commands(CLI::App& root) {
     add(root, run);
+    add(root, replay);
     add(root, bench);
     add(root, keys, components);
     add(root, figures, video);
@@ -280,7 +318,7 @@ struct Commands {
   /// Loads the plug-ins the chosen subcommand names, before any scenario is made.
   void loadPlugins() const {
     for (const std::vector<std::string>* list :
-         {&run.scenario.plugins, &bench.scenario.plugins, &tune.scenario.plugins,
+         {&run.scenario.plugins, &replay.scenario.plugins, &bench.scenario.plugins, &tune.scenario.plugins,
           &batch.scenario.plugins, &keys.plugins, &components.plugins, &video.plugins}) {
       for (const std::string& p : *list) ft::loadPlugin(p);
     }
@@ -288,6 +326,7 @@ struct Commands {
 
   int execute() {
     if (*run.app) return ::execute(run);
+    if (*replay.app) return ::execute(replay);
     if (*bench.app) return ::execute(bench);
     if (*tune.app) return ::execute(tune);
     if (*batch.app) return ::execute(batch);
@@ -321,6 +360,12 @@ int main(int argc, char** argv) {
     std::cerr << "fieldtrack: error: " << e.what() << "\n";
     return 2;
   } catch (const ft::ScenarioError& e) {
+    std::cerr << "fieldtrack: error: " << e.what() << "\n";
+    return 2;
+  } catch (const ft::MeasurementLogError& e) {
+    std::cerr << "fieldtrack: error: " << e.what() << "\n";
+    return 2;
+  } catch (const ft::ReplayError& e) {
     std::cerr << "fieldtrack: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

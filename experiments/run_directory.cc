@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "engine/file_io.h"
+#include "engine/measurement_log.h"
 #include "experiments/plugin.h"
 #include "terrain/terrain.h"
 
@@ -102,54 +103,58 @@ std::string timingCsv(const RunResult& r) {
 #define FT_COL(name, unit, meaning, format, expr) \
   SampleColumn{name, unit, meaning, format,       \
                [](const SampleRecord& s, const SampleDerived& d) -> double { (void)s; (void)d; return (expr); }}
+#define FT_LOOP_COL(name, unit, meaning, format, expr) \
+  SampleColumn{name, unit, meaning, format,            \
+               [](const SampleRecord& s, const SampleDerived& d) -> double { (void)s; (void)d; return (expr); }, true}
 const std::vector<SampleColumn>& sampleColumns() {
   static const std::vector<SampleColumn> columns = {
     FT_COL("t_s", "s", "sample time", F::kTime, s.t_s),
     FT_COL("segment", "", "approach (before scoring.start_s), strip or headland, from the reference at t", F::kSegment, static_cast<double>(d.segment)),
     FT_COL("ref_x_m", "m", "time-based reference position at t, east", F::kReal, d.ref.x_m),
     FT_COL("ref_y_m", "m", "time-based reference position at t, north", F::kReal, d.ref.y_m),
-    FT_COL("true_x_m", "m", "true rear-axle centre, east", F::kReal, s.truth.x(Ix::x)),
-    FT_COL("true_y_m", "m", "true rear-axle centre, north", F::kReal, s.truth.x(Ix::y)),
+    FT_LOOP_COL("true_x_m", "m", "true rear-axle centre, east", F::kReal, s.truth.x(Ix::x)),
+    FT_LOOP_COL("true_y_m", "m", "true rear-axle centre, north", F::kReal, s.truth.x(Ix::y)),
     FT_COL("est_x_m", "m", "estimated rear-axle centre, east", F::kReal, s.estimate.x(Ix::x)),
     FT_COL("est_y_m", "m", "estimated rear-axle centre, north", F::kReal, s.estimate.x(Ix::y)),
-    FT_COL("true_heading_rad", "rad", "true heading beta, from east towards north, unwrapped", F::kReal, s.truth.x(Ix::beta)),
+    FT_LOOP_COL("true_heading_rad", "rad", "true heading beta, from east towards north, unwrapped", F::kReal, s.truth.x(Ix::beta)),
     FT_COL("est_heading_rad", "rad", "estimated heading", F::kReal, s.estimate.x(Ix::beta)),
-    FT_COL("true_delta_rad", "rad", "true (bicycle-equivalent) steering angle", F::kReal, s.truth.x(Ix::delta)),
+    FT_LOOP_COL("true_delta_rad", "rad", "true (bicycle-equivalent) steering angle", F::kReal, s.truth.x(Ix::delta)),
     FT_COL("est_delta_rad", "rad", "estimated steering angle", F::kReal, s.estimate.x(Ix::delta)),
-    FT_COL("true_kappa", "", "true longitudinal slip factor over the last interval", F::kReal, s.truth.kappa),
+    FT_LOOP_COL("true_kappa", "", "true longitudinal slip factor over the last interval", F::kReal, s.truth.kappa),
     FT_COL("est_kappa", "", "estimated kappa", F::kReal, s.estimate.p(Ix::p_kappa)),
-    FT_COL("true_mu", "", "true steering slip factor over the last interval (nan where undefined)", F::kReal, s.truth.mu),
+    FT_LOOP_COL("true_mu", "", "true steering slip factor over the last interval (nan where undefined)", F::kReal, s.truth.mu),
     FT_COL("est_mu", "", "estimated mu", F::kReal, s.estimate.p(Ix::p_mu)),
     FT_COL("cmd_u1_mps", "m/s", "commanded wheel speed", F::kReal, s.command.u1_mps),
     FT_COL("cmd_u2_radps", "rad/s", "commanded steering rate", F::kReal, s.command.u2_radps),
-    FT_COL("true_u1_mps", "m/s", "realized wheel speed over the last interval", F::kReal, s.truth.u1_mps),
-    FT_COL("true_u2_radps", "rad/s", "realized steering rate over the last interval", F::kReal, s.truth.u2_radps),
+    FT_LOOP_COL("true_u1_mps", "m/s", "realized wheel speed over the last interval", F::kReal, s.truth.u1_mps),
+    FT_LOOP_COL("true_u2_radps", "rad/s", "realized steering rate over the last interval", F::kReal, s.truth.u2_radps),
     FT_COL("meas_gps_x_m", "m", "GPS antenna fix, east", F::kReal, s.y.gps_W_m(0)),
     FT_COL("meas_gps_y_m", "m", "GPS antenna fix, north", F::kReal, s.y.gps_W_m(1)),
     FT_COL("gps_valid", "", "1 if the fix is valid, 0 in a dropout", F::kInt, s.y.gps_valid ? 1 : 0),
     FT_COL("meas_delta_rad", "rad", "steering potentiometer reading", F::kReal, s.y.delta_rad),
     FT_COL("meas_u1_mps", "m/s", "wheel-speed sensor reading over the last interval", F::kReal, s.y.u1_mps),
     FT_COL("meas_u2_radps", "rad/s", "steering-rate sensor reading over the last interval", F::kReal, s.y.u2_radps),
-    FT_COL("time_error_true_m", "m", "distance of the true position from the time-based reference", F::kReal, d.time_error_true_m),
+    FT_LOOP_COL("time_error_true_m", "m", "distance of the true position from the time-based reference", F::kReal, d.time_error_true_m),
     FT_COL("time_error_est_m", "m", "distance of the estimated position from the time-based reference", F::kReal, d.time_error_est_m),
-    FT_COL("cross_track_true_m", "m", "distance of the true position from the path (windowed nearest point)", F::kReal, d.cross_track_true_m),
-    FT_COL("qp_status", "", "controller's QP status (0 optimal)", F::kInt, s.controller.qp_status),
-    FT_COL("qp_iterations", "", "controller's QP iterations", F::kInt, s.controller.qp_iterations),
-    FT_COL("active_constraints", "", "active constraints of the controller's QP", F::kInt, s.controller.active_constraints),
-    FT_COL("slack_rad", "rad", "steering-angle slack of the controller's plan", F::kReal, s.controller.slack_rad),
-    FT_COL("fallback", "", "1 if the shifted previous plan was applied", F::kInt, s.controller.fallback ? 1 : 0),
+    FT_LOOP_COL("cross_track_true_m", "m", "distance of the true position from the path (windowed nearest point)", F::kReal, d.cross_track_true_m),
+    FT_LOOP_COL("qp_status", "", "controller's QP status (0 optimal)", F::kInt, s.controller.qp_status),
+    FT_LOOP_COL("qp_iterations", "", "controller's QP iterations", F::kInt, s.controller.qp_iterations),
+    FT_LOOP_COL("active_constraints", "", "active constraints of the controller's QP", F::kInt, s.controller.active_constraints),
+    FT_LOOP_COL("slack_rad", "rad", "steering-angle slack of the controller's plan", F::kReal, s.controller.slack_rad),
+    FT_LOOP_COL("fallback", "", "1 if the shifted previous plan was applied", F::kInt, s.controller.fallback ? 1 : 0),
     FT_COL("est_qp_status", "", "estimator's QP status (0 optimal)", F::kInt, s.estimator.qp_status),
     FT_COL("est_qp_iterations", "", "estimator's QP iterations", F::kInt, s.estimator.qp_iterations),
     FT_COL("est_chi2", "", "weighted residual sum of squares of the estimator's window", F::kReal, s.estimator.chi2),
-    FT_COL("along_track_true_m", "m", "true time-based error along the reference's tangent (+ ahead)", F::kReal, d.along_track_true_m),
-    FT_COL("lateral_true_m", "m", "true time-based error along the reference's left normal (+ left)", F::kReal, d.lateral_true_m),
+    FT_LOOP_COL("along_track_true_m", "m", "true time-based error along the reference's tangent (+ ahead)", F::kReal, d.along_track_true_m),
+    FT_LOOP_COL("lateral_true_m", "m", "true time-based error along the reference's left normal (+ left)", F::kReal, d.lateral_true_m),
   };
   return columns;
 }
 #undef FT_COL
+#undef FT_LOOP_COL
 // clang-format on
 
-std::string samplesCsv(const RunResult& r) {
+std::string samplesCsv(const RunResult& r, SampleSource source) {
   const std::vector<SampleColumn>& columns = sampleColumns();
   std::string csv;
   for (std::size_t c = 0; c < columns.size(); ++c)
@@ -160,6 +165,11 @@ std::string samplesCsv(const RunResult& r) {
   for (std::size_t k = 0; k < samples.size(); ++k) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       const double v = columns[c].value(samples[k], r.metrics.derived[k]);
+      if (source == SampleSource::kReplay && columns[c].closed_loop_only) {
+        if (c) csv += ',';
+        csv += "nan";
+        continue;
+      }
       switch (columns[c].format) {
         case F::kTime:
           std::snprintf(field, sizeof field, "%.3f", v);
@@ -220,17 +230,34 @@ Json summaryJson(const Scenario& sc, const RunResult& r) {
   return j;
 }
 
-void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResult& r) {
+std::string scenarioYaml(const Scenario& sc) {
+  std::string header = versionString() + "\nterrain generator " + Terrain::generatorVersion();
+  for (const LoadedPlugin& p : loadedPlugins()) {
+    header += "\nplug-in " + p.path + " (replay with --plugin " + p.path + ")";
+  }
+  return sc.toYaml(header);
+}
+
+std::string measurementsCsv(const Recorder& recorder) {
+  std::string csv = measurementLogHeader();
+  for (const SampleRecord& s : recorder.samples()) csv += measurementLogRow(s.y, s.command);
+  return csv;
+}
+
+void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResult& r,
+                       const RunDirectoryOptions& options) {
   const fs::path d(dir);
   fs::create_directories(d);
   fs::remove(d / "summary.json");
   writeFileAtomically((d / "samples.csv").string(), samplesCsv(r));
   writeFileAtomically((d / "timing.csv").string(), timingCsv(r));
-  std::string header = versionString() + "\nterrain generator " + Terrain::generatorVersion();
-  for (const LoadedPlugin& p : loadedPlugins()) {
-    header += "\nplug-in " + p.path + " (replay with --plugin " + p.path + ")";
+  writeFileAtomically((d / "scenario.yaml").string(), scenarioYaml(sc));
+  // A log left by an earlier run into DIR would not be this run's.
+  if (options.log_measurements) {
+    writeFileAtomically((d / "measurements.csv").string(), measurementsCsv(r.recorder));
+  } else {
+    fs::remove(d / "measurements.csv");
   }
-  writeFileAtomically((d / "scenario.yaml").string(), sc.toYaml(header));
   writeFileAtomically((d / "summary.json").string(), summaryJson(sc, r).dump(2) + "\n");
 }
 

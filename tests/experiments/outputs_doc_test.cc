@@ -1,6 +1,6 @@
-// docs/outputs.md publishes the schema of samples.csv; the writer's column table
-// (experiments/run_directory.h) is the code's. They must name the same columns in the same order,
-// with the same units.
+// docs/outputs.md publishes the schema of samples.csv and of the measurement log; the writers'
+// column tables (experiments/run_directory.h, engine/measurement_log.h) are the code's. They must
+// name the same columns in the same order, with the same units.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/measurement_log.h"
 #include "experiments/run_directory.h"
 
 namespace ft {
@@ -15,6 +16,7 @@ namespace {
 
 struct DocColumn {
   std::string name, unit;
+  bool closed_loop_only = false;  ///< marked † (nan in a replay)
 };
 
 /// The rows of the samples.csv table: "| 3–4 | `ref_x_m`, `ref_y_m` | m | ... |" gives two.
@@ -31,7 +33,7 @@ std::vector<DocColumn> documentedColumns() {
     const std::string names = m[1], unit = m[2];
     for (auto it = std::sregex_iterator(names.begin(), names.end(), name);
          it != std::sregex_iterator(); ++it) {
-      out.push_back({(*it)[1], unit});
+      out.push_back({(*it)[1], unit, line.find("\u2020 |") != std::string::npos});
     }
   }
   return out;
@@ -50,6 +52,39 @@ TEST(OutputsDoc, SamplesCsvColumnsAreDocumentedInOrderWithTheirUnits) {
     } else {
       EXPECT_EQ(doc[i].unit, unit) << code[i].name;
     }
+    EXPECT_EQ(doc[i].closed_loop_only, code[i].closed_loop_only)
+        << code[i].name << ": marked \u2020 in the doc iff a replay writes nan there";
+  }
+}
+
+struct DocLogColumn {
+  std::string name, unit, need;
+};
+
+/// The rows of the measurement-log table: "| `t_s` | s | required | ... |".
+std::vector<DocLogColumn> documentedLogColumns() {
+  std::ifstream in(std::string(FIELDTRACK_SOURCE_DIR) + "/docs/outputs.md");
+  std::vector<DocLogColumn> out;
+  bool in_section = false;
+  const std::regex row(R"(^\| `([a-z0-9_]+)` \| (.*?) \| (required|optional) \| .*\|$)");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("### ", 0) == 0) in_section = line.rfind("### measurements.csv", 0) == 0;
+    std::smatch m;
+    if (in_section && std::regex_match(line, m, row)) out.push_back({m[1], m[2], m[3]});
+  }
+  return out;
+}
+
+TEST(OutputsDoc, MeasurementLogColumnsAreDocumentedInOrderWithUnitsAndNeed) {
+  const std::vector<DocLogColumn> doc = documentedLogColumns();
+  const std::vector<LogColumn>& code = measurementLogColumns();
+  ASSERT_EQ(doc.size(), code.size());
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    EXPECT_EQ(doc[i].name, code[i].name) << "column " << i + 1;
+    const std::string unit = code[i].unit;
+    EXPECT_EQ(doc[i].unit, unit.empty() ? "0/1" : unit) << code[i].name;
+    EXPECT_EQ(doc[i].need, code[i].need == LogColumn::Need::kRequired ? "required" : "optional")
+        << code[i].name;
   }
 }
 
