@@ -302,7 +302,13 @@ void Axes::series(const std::vector<double>& x, const std::vector<double>& y,
     throw std::invalid_argument("Axes::series '" + label + "': expected as many x as y, found " +
                                 std::to_string(x.size()) + " and " + std::to_string(y.size()));
   }
-  series_.push_back(Series{x, y, style, label, Series::kData});
+  // A series with values but no finite point (the truth of a replayed log) would only add an
+  // empty legend entry: it is left out.
+  bool drawable = x.empty();
+  for (std::size_t i = 0; i < x.size() && !drawable; ++i) {
+    drawable = std::isfinite(x[i]) && std::isfinite(y[i]);
+  }
+  if (drawable) series_.push_back(Series{x, y, style, label, Series::kData});
 }
 
 void Axes::hline(double y, const SeriesStyle& style, const std::string& label) {

@@ -139,7 +139,8 @@ class Axes {
   void setTickTarget(int x, int y) { x_tick_target_ = x, y_tick_target_ = y; }
 
   /// A line and/or markers through (x[i], y[i]); a non-finite value breaks the line there and
-  /// draws no marker. An empty label leaves the series out of the legend.
+  /// draws no marker; a series without a finite point is left out. An empty label leaves the
+  /// series out of the legend.
   void series(const std::vector<double>& x, const std::vector<double>& y, const SeriesStyle& style,
               const std::string& label = "");
   /// A horizontal line across the plot area at y.
