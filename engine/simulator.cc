@@ -20,38 +20,6 @@ long wholeTicks(double period_s, double rate_hz, const char* what) {
   return n;
 }
 
-/// Fixed-capacity FIFO of the commands in flight (no allocation in the loop). Due ticks are kept
-/// non-decreasing, so commands take effect in the order they were issued.
-class CommandQueue {
- public:
-  struct Entry {
-    Command command;
-    long due_tick = 0;
-  };
-  bool full() const { return count_ == kCapacity; }
-  bool due(long tick) const { return count_ > 0 && entries_[head_].due_tick <= tick; }
-  void push(const Command& command, long due_tick) {
-    if (count_ > 0) {
-      const Entry& newest = entries_[(head_ + count_ - 1) % kCapacity];
-      due_tick = std::max(due_tick, newest.due_tick);
-    }
-    entries_[(head_ + count_) % kCapacity] = Entry{command, due_tick};
-    ++count_;
-  }
-  Entry pop() {
-    const Entry e = entries_[head_];
-    head_ = (head_ + 1) % kCapacity;
-    --count_;
-    return e;
-  }
-
- private:
-  static constexpr std::size_t kCapacity = 16;
-  std::array<Entry, kCapacity> entries_{};
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
-};
-
 double microseconds(std::chrono::steady_clock::time_point a,
                     std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
@@ -76,61 +44,115 @@ Simulator::Simulator(const SimulatorOptions& options, Plant& plant, Estimator& e
   }
 }
 
+void Simulator::CommandQueue::push(const Command& command, long due_tick) {
+  if (count_ > 0) {
+    const Entry& newest = entries_[(head_ + count_ - 1) % kCapacity];
+    due_tick = std::max(due_tick, newest.due_tick);
+  }
+  entries_[(head_ + count_) % kCapacity] = Entry{command, due_tick};
+  ++count_;
+}
+
+Simulator::CommandQueue::Entry Simulator::CommandQueue::pop() {
+  const Entry e = entries_[head_];
+  head_ = (head_ + 1) % kCapacity;
+  --count_;
+  return e;
+}
+
 double Simulator::run() {
-  using Clock = std::chrono::steady_clock;
-  const double dt = 1.0 / options_.physics_rate_hz;
+  const auto start_time = Clock::now();
+  start();
+  while (!finished_) issue(feedback());
+  return std::chrono::duration<double>(Clock::now() - start_time).count();
+}
+
+void Simulator::start() {
+  if (started_) throw SimulatorError("the simulation has already started");
+  started_ = true;
   recorder_.reserve(static_cast<std::size_t>(total_ticks_ / ticks_per_sample_ + 2));
-  // Commands in flight, oldest first. A command issued at a sample may still be in flight at the
-  // next one (when the latency reaches a whole sample period, e.g. an actuation period equal to
-  // the sample period): it is queued, never overwritten, so every command takes effect in order.
-  CommandQueue in_flight;
-  Command in_force;  // what the actuators hold; zero until the first command arrives
+  tick_ = 0;
+  beginSample();
+}
 
-  const auto start = Clock::now();
-  for (long tick = 0; tick <= total_ticks_; ++tick) {
-    if (tick % ticks_per_sample_ == 0) {
-      SampleRecord rec;
-      rec.t_s = static_cast<double>(tick) * dt;
-      rec.y = plant_.sample();
-      rec.y.t_s = rec.t_s;
-      rec.truth = plant_.truth();
-      const auto t0 = Clock::now();
-      rec.estimate = estimator_.estimate(rec.y);
-      const auto t1 = Clock::now();
-      rec.command = controller_.feedback(rec.estimate, rec.t_s);
-      const auto t2 = Clock::now();
-      estimator_.prepare(rec.command);
-      const auto t3 = Clock::now();
-      controller_.prepare(rec.t_s + options_.sample_period_s);
-      const auto t4 = Clock::now();
-      rec.times = {microseconds(t0, t1), microseconds(t2, t3), microseconds(t1, t2),
-                   microseconds(t3, t4)};
-      rec.controller = controller_.health();
-      rec.estimator = estimator_.health();
-      recorder_.add(rec);
+void Simulator::requireSample(const char* what) const {
+  if (!started_) throw SimulatorError(std::string(what) + ": the simulation has not started");
+  if (finished_) throw SimulatorError(std::string(what) + ": the simulation has finished");
+}
 
-      long latency_ticks = ticks_per_actuation_;
-      if (options_.latency == LatencyMode::kMeasured) {
-        const double feedback_s =
-            (rec.times.estimator_estimation_us + rec.times.controller_feedback_us) * 1e-6;
-        const long n = static_cast<long>(std::ceil(feedback_s * options_.physics_rate_hz /
-                                                   static_cast<double>(ticks_per_actuation_)));
-        latency_ticks = std::max(1L, n) * ticks_per_actuation_;
-      }
-      // A full queue (latencies of many sample periods) puts its oldest command in force now
-      // rather than lose one.
-      if (in_flight.full()) in_force = in_flight.pop().command;
-      in_flight.push(rec.command, tick + latency_ticks);
+void Simulator::beginSample() {
+  const double dt = 1.0 / options_.physics_rate_hz;
+  current_ = SampleRecord{};
+  current_.t_s = static_cast<double>(tick_) * dt;
+  current_.y = plant_.sample();
+  current_.y.t_s = current_.t_s;
+  current_.truth = plant_.truth();
+  estimation_start_ = Clock::now();
+  current_.estimate = estimator_.estimate(current_.y);
+  estimation_end_ = Clock::now();
+  fed_back_ = false;
+}
+
+Command Simulator::feedback() {
+  requireSample("feedback");
+  const Command c = controller_.feedback(current_.estimate, current_.t_s);
+  feedback_end_ = Clock::now();
+  fed_back_ = true;
+  return c;
+}
+
+void Simulator::issue(const Command& command) {
+  requireSample("issue");
+  SampleRecord& rec = current_;
+  rec.command = command;
+  const auto t2 = Clock::now();
+  // A command the caller brought had no feedback phase of the controller: 0 us.
+  const auto feedback_end = fed_back_ ? feedback_end_ : estimation_end_;
+  estimator_.prepare(rec.command);
+  const auto t3 = Clock::now();
+  controller_.prepare(rec.t_s + options_.sample_period_s);
+  const auto t4 = Clock::now();
+  rec.times = {microseconds(estimation_start_, estimation_end_),
+               microseconds(t2, t3), microseconds(estimation_end_, feedback_end),
+               microseconds(t3, t4)};
+  rec.controller = controller_.health();
+  rec.estimator = estimator_.health();
+  recorder_.add(rec);
+
+  long latency_ticks = ticks_per_actuation_;
+  if (options_.latency == LatencyMode::kMeasured) {
+    const double feedback_s =
+        (rec.times.estimator_estimation_us + rec.times.controller_feedback_us) * 1e-6;
+    const long n = static_cast<long>(std::ceil(feedback_s * options_.physics_rate_hz /
+                                               static_cast<double>(ticks_per_actuation_)));
+    latency_ticks = std::max(1L, n) * ticks_per_actuation_;
+  }
+  // A full queue (latencies of many sample periods) puts its oldest command in force now rather
+  // than lose one.
+  if (in_flight_.full()) in_force_ = in_flight_.pop().command;
+  in_flight_.push(rec.command, tick_ + latency_ticks);
+  advance();
+}
+
+void Simulator::advance() {
+  const double dt = 1.0 / options_.physics_rate_hz;
+  for (;;) {
+    if (tick_ == total_ticks_) {
+      finished_ = true;
+      return;
     }
-    if (tick == total_ticks_) break;
-    if (tick % ticks_per_actuation_ == 0) {
+    if (tick_ % ticks_per_actuation_ == 0) {
       // Of the commands due by now, the newest is the one in force.
-      while (in_flight.due(tick)) in_force = in_flight.pop().command;
-      plant_.actuate(in_force);
+      while (in_flight_.due(tick_)) in_force_ = in_flight_.pop().command;
+      plant_.actuate(in_force_);
     }
     plant_.step(dt);
+    ++tick_;
+    if (tick_ % ticks_per_sample_ == 0) {
+      beginSample();
+      return;
+    }
   }
-  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 }  // namespace ft

@@ -3,7 +3,16 @@
 // ticks at the physics rate; on actuation ticks the latest command whose latency has elapsed
 // reaches the actuators; every sample period: sensors, estimation phase, feedback phase, then the
 // preparation phases, each timed on its own.
+//
+// The loop can be driven one sample at a time (the Python module's Simulation): start() takes the
+// first sample's measurement and estimate; feedback() runs the controller's feedback phase for the
+// current sample, or the caller brings a command of its own; issue(command) runs the preparation
+// phases, records the sample and advances the physics to the next sample, whose measurement and
+// estimate it takes. run() is exactly that sequence, so both give the same bits.
 
+#include <array>
+#include <chrono>
+#include <cstddef>
 #include <stdexcept>
 
 #include "engine/interfaces.h"
@@ -34,12 +43,57 @@ class Simulator {
   Simulator(const SimulatorOptions& options, Plant& plant, Estimator& estimator,
             Controller& controller, Recorder& recorder);
 
-  /// Runs the closed loop to the end. Returns the wall time of the loop [s].
+  /// Runs the closed loop to the end: start(), then feedback() and issue() for every sample.
+  /// Returns the wall time of the loop [s].
   double run();
+
+  /// Reserves the record and takes the first sample (measurement, truth, estimation phase).
+  /// Call once, before anything else.
+  void start();
+  /// True once the last sample has been issued and the physics has reached the end.
+  bool finished() const { return finished_; }
+  /// The sample in progress: time, measurement, truth and estimate; its command, health and
+  /// timings are filled in by feedback() and issue().
+  const SampleRecord& current() const { return current_; }
+  /// The controller's feedback phase for the current sample (timed); returns its command.
+  /// SimulatorError when not started or finished.
+  Command feedback();
+  /// Issues `command` for the current sample: the preparation phases (timed), the record, the
+  /// command queued for the actuators, then the physics up to the next sample, whose measurement
+  /// and estimate it takes (or to the end). SimulatorError when not started or finished.
+  void issue(const Command& command);
 
   long ticksPerSample() const { return ticks_per_sample_; }
 
  private:
+  using Clock = std::chrono::steady_clock;
+
+  /// Fixed-capacity FIFO of the commands in flight (no allocation in the loop). Due ticks are kept
+  /// non-decreasing, so commands take effect in the order they were issued.
+  class CommandQueue {
+   public:
+    struct Entry {
+      Command command;
+      long due_tick = 0;
+    };
+    bool full() const { return count_ == kCapacity; }
+    bool due(long tick) const { return count_ > 0 && entries_[head_].due_tick <= tick; }
+    void push(const Command& command, long due_tick);
+    Entry pop();
+
+   private:
+    static constexpr std::size_t kCapacity = 16;
+    std::array<Entry, kCapacity> entries_{};
+    std::size_t head_ = 0;
+    std::size_t count_ = 0;
+  };
+
+  void requireSample(const char* what) const;
+  /// Sensors and the estimation phase at the current tick.
+  void beginSample();
+  /// Actuation and physics ticks up to the next sample tick (then beginSample) or to the end.
+  void advance();
+
   SimulatorOptions options_;
   Plant& plant_;
   Estimator& estimator_;
@@ -48,6 +102,17 @@ class Simulator {
   long ticks_per_actuation_;
   long ticks_per_sample_;
   long total_ticks_;
+
+  // The loop's state.
+  long tick_ = 0;
+  bool started_ = false, finished_ = false, fed_back_ = false;
+  SampleRecord current_;
+  Clock::time_point estimation_start_, estimation_end_, feedback_end_;
+  // Commands in flight, oldest first. A command issued at a sample may still be in flight at the
+  // next one (when the latency reaches a whole sample period, e.g. an actuation period equal to
+  // the sample period): it is queued, never overwritten, so every command takes effect in order.
+  CommandQueue in_flight_;
+  Command in_force_;  // what the actuators hold; zero until the first command arrives
 };
 
 }  // namespace ft

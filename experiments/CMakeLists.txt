@@ -24,7 +24,11 @@ target_link_libraries(ft_experiments PUBLIC ft_estimator ft_controller ft_render
 
 add_dependencies(ft_experiments ft_version)
 
-add_executable(fieldtrack main.cc)
-target_link_libraries(fieldtrack PRIVATE ft_experiments CLI11::CLI11)
+# The command line as a library (cliMain), for the executable and the Python module.
+add_library(ft_cli main.cc)
+target_link_libraries(ft_cli PUBLIC ft_experiments PRIVATE CLI11::CLI11)
+
+add_executable(fieldtrack fieldtrack_main.cc)
+target_link_libraries(fieldtrack PRIVATE ft_cli)
 # Plug-ins resolve the fieldtrack symbols they use against the executable that loads them.
 set_target_properties(fieldtrack PROPERTIES ENABLE_EXPORTS ON)

@@ -147,11 +147,18 @@ BatchPlan planFromManifest(const fs::path& dir) {
 
 // ---- Children ----------------------------------------------------------------------------------
 
-std::string selfExecutable() {
+std::vector<std::string>& childProgram() {
+  static std::vector<std::string> program;
+  return program;
+}
+
+/// What a child runs before `run ...`: the program set by setBatchChildProgram, or this executable.
+std::vector<std::string> selfExecutable() {
+  if (!childProgram().empty()) return childProgram();
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot resolve /proc/self/exe: " + ec.message());
-  return p.string();
+  return {p.string()};
 }
 
 /// The wrapper's words, its program found on PATH (the child execs without a search).
@@ -351,7 +358,7 @@ void printBatchStart(const BatchPlan& plan, const std::string& shard, const Owne
 class BatchRunner {
  public:
   BatchRunner(const BatchPlan& plan, const fs::path& dir, int jobs,
-              const std::vector<std::string>& wrapper, const std::string& self,
+              const std::vector<std::string>& wrapper, const std::vector<std::string>& self,
               const std::vector<std::string>& plugins, BatchProgress& progress)
       : plan_(plan),
         dir_(dir),
@@ -398,7 +405,8 @@ class BatchRunner {
     }
     ChildCommand c;
     c.argv = wrapper_;
-    for (const std::string& a : {self_, std::string("run"), (run_dir / "scenario.yaml").string(),
+    c.argv.insert(c.argv.end(), self_.begin(), self_.end());
+    for (const std::string& a : {std::string("run"), (run_dir / "scenario.yaml").string(),
                                  std::string("--out"), run_dir.string()}) {
       c.argv.push_back(a);
     }
@@ -456,7 +464,7 @@ class BatchRunner {
   const fs::path& dir_;
   const int jobs_;
   const std::vector<std::string>& wrapper_;
-  const std::string& self_;
+  const std::vector<std::string>& self_;
   const std::vector<std::string>& plugins_;
   BatchProgress& progress_;
   ProcessPool pool_;
@@ -480,6 +488,8 @@ void writeShardMarker(const fs::path& dir, const OwnedRuns& owned) {
 
 }  // namespace
 
+void setBatchChildProgram(std::vector<std::string> argv) { childProgram() = std::move(argv); }
+
 int runBatch(const Scenario& base, const BatchOptions& options) {
   const BatchPlan plan(base, options.runs, options.vary);
   const OwnedRuns owned = ownedRuns(plan, options.shard);
@@ -488,7 +498,7 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
   }
   const int jobs = options.jobs > 0 ? options.jobs : availableCpus();
   const std::vector<std::string> wrapper = wrapperWords();
-  const std::string self = selfExecutable();
+  const std::vector<std::string> self = selfExecutable();
 
   const fs::path dir(options.out_dir);
   fs::create_directories(dir / "runs");

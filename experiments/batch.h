@@ -40,6 +40,12 @@ int runBatch(const Scenario& base, const BatchOptions& options);
 /// the outputs marked incomplete and naming the missing runs and shards on stderr.
 int mergeBatch(const std::string& dir);
 
+/// The program every child of a batch runs, with its leading arguments, before `run SCENARIO
+/// --out DIR`: empty (the default) for this executable (/proc/self/exe). The Python module sets
+/// `python3 -m fieldtrack --import MODULE...`, so that a child can run the Python components the
+/// batch's parent registered. argv[0] is a path (no PATH search).
+void setBatchChildProgram(std::vector<std::string> argv);
+
 /// Environment variable whose value (words split at spaces) is put before the `fieldtrack run`
 /// command of every child, e.g. "nice -n 10" or "valgrind -q".
 inline constexpr const char* kBatchWrapperEnv = "FIELDTRACK_BATCH_WRAPPER";

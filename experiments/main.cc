@@ -1,4 +1,5 @@
-// fieldtrack: the command line (docs/design.md, section 10).
+// fieldtrack: the command line (docs/design.md, section 10). cliMain() is the whole program; the
+// executable (fieldtrack_main.cc) and the Python module (`python3 -m fieldtrack`) call it.
 
 #include <CLI/CLI.hpp>
 
@@ -8,6 +9,7 @@
 
 #include "experiments/batch.h"
 #include "experiments/bench.h"
+#include "experiments/cli.h"
 #include "experiments/plugin.h"
 #include "experiments/report.h"
 #include "experiments/run.h"
@@ -304,7 +306,7 @@ struct Commands {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int ft::cliMain(int argc, char** argv) {
   CLI::App app{"fieldtrack: MHE and NMPC path tracking of a tractor under wheel slip"};
   app.require_subcommand(1);
   app.set_version_flag("--version", ft::versionString());

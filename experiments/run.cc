@@ -1,7 +1,5 @@
 #include "experiments/run.h"
 
-#include "engine/simulator.h"
-#include "experiments/components.h"
 #include "fieldtrack/version.h"
 
 namespace ft {
@@ -36,35 +34,47 @@ SimulatorOptions simulatorOptionsFrom(const Scenario& sc, const Reference& refer
   return so;
 }
 
+Simulator makeSimulator(const Scenario& sc, const SimulatorOptions& so,
+                        const LoopComponents& c, Recorder& recorder) {
+  try {
+    return Simulator(so, *c.plant, *c.estimator, *c.controller, recorder);
+  } catch (const SimulatorError& e) {
+    // The periods fit or not together; no one key is at fault.
+    throw ScenarioError("scenario", "",
+                        "physics.rate_hz " + sc.text("physics.rate_hz") + ", actuation.period_s " +
+                            sc.text("actuation.period_s") + " and sample.period_s " +
+                            sc.text("sample.period_s") + " do not fit: " + e.what());
+  }
+}
+
 }  // namespace
 
-RunResult runScenario(const Scenario& sc, const LoopHooks& hooks) {
-  LoopComponents c(sc);
-  const SimulatorOptions so = simulatorOptionsFrom(sc, c.reference);
-  RunResult r;
-  Simulator sim = [&]() {
-    try {
-      return Simulator(so, *c.plant, *c.estimator, *c.controller, r.recorder);
-    } catch (const SimulatorError& e) {
-      // The periods fit or not together; no one key is at fault.
-      throw ScenarioError("scenario", "",
-                          "physics.rate_hz " + sc.text("physics.rate_hz") +
-                              ", actuation.period_s " + sc.text("actuation.period_s") +
-                              " and sample.period_s " + sc.text("sample.period_s") +
-                              " do not fit: " + e.what());
-    }
-  }();
-  if (hooks.before_loop) hooks.before_loop();
-  r.wall_s = sim.run();
-  if (hooks.after_loop) hooks.after_loop();
-  r.duration_s = so.duration_s;
+ClosedLoop::ClosedLoop(const Scenario& sc)
+    : scenario_(sc),
+      components_(sc),
+      options_(simulatorOptionsFrom(sc, components_.reference)),
+      simulator_(makeSimulator(sc, options_, components_, result_.recorder)) {}
+
+RunResult ClosedLoop::finish(double wall_s) {
+  RunResult r = std::move(result_);
+  r.wall_s = wall_s;
+  r.duration_s = options_.duration_s;
   r.realtime_factor = r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0;
-  r.metrics = computeMetrics(r.recorder.samples(), c.reference, metricsOptionsFrom(sc));
-  r.estimator_name = c.estimator_name;
-  r.controller_name = c.controller_name;
-  r.estimator_has_phases = c.estimator->hasPhases();
-  r.controller_has_phases = c.controller->hasPhases();
+  r.metrics = computeMetrics(r.recorder.samples(), components_.reference,
+                             metricsOptionsFrom(scenario_));
+  r.estimator_name = components_.estimator_name;
+  r.controller_name = components_.controller_name;
+  r.estimator_has_phases = components_.estimator->hasPhases();
+  r.controller_has_phases = components_.controller->hasPhases();
   return r;
+}
+
+RunResult runScenario(const Scenario& sc, const LoopHooks& hooks) {
+  ClosedLoop loop(sc);
+  if (hooks.before_loop) hooks.before_loop();
+  const double wall_s = loop.simulator().run();
+  if (hooks.after_loop) hooks.after_loop();
+  return loop.finish(wall_s);
 }
 
 }  // namespace ft

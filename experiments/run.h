@@ -7,6 +7,8 @@
 #include <string>
 
 #include "engine/recorder.h"
+#include "engine/simulator.h"
+#include "experiments/components.h"
 #include "experiments/metrics.h"
 #include "experiments/scenario.h"
 
@@ -29,6 +31,32 @@ struct RunResult {
 struct LoopHooks {
   std::function<void()> before_loop;
   std::function<void()> after_loop;
+};
+
+/// One closed loop built from a resolved scenario: its components, the record and the simulator,
+/// run whole (runScenario) or driven one sample at a time through simulator() (the Python
+/// module's Simulation). Not movable: the simulator refers to the components and the record.
+class ClosedLoop {
+ public:
+  /// Builds plant, estimator and controller through the registries. A scenario whose periods do
+  /// not fit together is a ScenarioError.
+  explicit ClosedLoop(const Scenario& sc);
+  ClosedLoop(const ClosedLoop&) = delete;
+  ClosedLoop& operator=(const ClosedLoop&) = delete;
+
+  Simulator& simulator() { return simulator_; }
+  const LoopComponents& components() const { return components_; }
+  /// The result of the samples recorded so far (all of them once the simulator has finished):
+  /// the record, the metrics and the names; `wall_s` is the loop's wall time. Moves the record
+  /// out, so call it once.
+  RunResult finish(double wall_s);
+
+ private:
+  const Scenario scenario_;  // a copy: the Python module's Simulation outlives its caller's
+  LoopComponents components_;
+  SimulatorOptions options_;
+  RunResult result_;
+  Simulator simulator_;
 };
 
 /// Builds plant, estimator and controller from the scenario and runs the closed loop.

@@ -81,21 +81,6 @@ Json timingJson(const RunResult& r) {
   return timing;
 }
 
-std::string timingCsv(const RunResult& r) {
-  const std::string& e = r.estimator_name;
-  const std::string& c = r.controller_name;
-  std::string out = "t_s," + e + "_estimation_us," + e + "_preparation_us," + c + "_feedback_us," +
-                    c + "_preparation_us\n";
-  char line[256];
-  for (const SampleRecord& s : r.recorder.samples()) {
-    std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.3f,%.3f\n", s.t_s,
-                  s.times.estimator_estimation_us, s.times.estimator_preparation_us,
-                  s.times.controller_feedback_us, s.times.controller_preparation_us);
-    out += line;
-  }
-  return out;
-}
-
 }  // namespace
 
 // clang-format off
@@ -180,6 +165,21 @@ std::string samplesCsv(const RunResult& r) {
     csv += '\n';
   }
   return csv;
+}
+
+std::string timingCsv(const RunResult& r) {
+  const std::string& e = r.estimator_name;
+  const std::string& c = r.controller_name;
+  std::string out = "t_s," + e + "_estimation_us," + e + "_preparation_us," + c + "_feedback_us," +
+                    c + "_preparation_us\n";
+  char line[256];
+  for (const SampleRecord& s : r.recorder.samples()) {
+    std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.3f,%.3f\n", s.t_s,
+                  s.times.estimator_estimation_us, s.times.estimator_preparation_us,
+                  s.times.controller_feedback_us, s.times.controller_preparation_us);
+    out += line;
+  }
+  return out;
 }
 
 Json summaryJson(const Scenario& sc, const RunResult& r) {

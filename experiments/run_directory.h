@@ -35,6 +35,9 @@ const std::vector<SampleColumn>& sampleColumns();
 /// samples.csv of a run: the header, then one line per sample.
 std::string samplesCsv(const RunResult& r);
 
+/// timing.csv of a run: the wall-clock phase times of every sample [us].
+std::string timingCsv(const RunResult& r);
+
 /// summary.json of a run. The phase timings are named after the registered components
 /// (`<estimator>_estimation`, `<estimator>_preparation`, `<controller>_feedback`,
 /// `<controller>_preparation`), for components with phases.

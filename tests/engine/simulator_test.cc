@@ -107,6 +107,45 @@ TEST(Simulator, ALatencyOfAWholeSamplePeriodDelaysEveryCommandWithoutLosingOne) 
   }
 }
 
+TEST(Simulator, SteppingOneSampleAtATimeGivesTheSameActuationsAsRun) {
+  Loop whole;
+  const auto expected = whole.run(0.005, 2.0);
+  Loop stepped;
+  SimulatorOptions o;
+  o.duration_s = 2.0;
+  Simulator sim(o, stepped.plant, stepped.estimator, stepped.controller, stepped.recorder);
+  EXPECT_THROW(sim.feedback(), SimulatorError);  // not started
+  sim.start();
+  int samples = 0;
+  while (!sim.finished()) {
+    EXPECT_EQ(sim.current().t_s, 0.2 * samples);
+    sim.issue(sim.feedback());
+    ++samples;
+  }
+  EXPECT_EQ(samples, 11);
+  EXPECT_THROW(sim.issue(Command{}), SimulatorError);  // finished
+  ASSERT_EQ(stepped.plant.log.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(stepped.plant.log[k].tick, expected[k].tick);
+    EXPECT_EQ(stepped.plant.log[k].u1_mps, expected[k].u1_mps);
+  }
+}
+
+TEST(Simulator, ACommandTheCallerIssuesReachesTheActuatorsAtTheNextActuationTick) {
+  Loop loop;
+  SimulatorOptions o;
+  o.duration_s = 0.4;
+  Simulator sim(o, loop.plant, loop.estimator, loop.controller, loop.recorder);
+  sim.start();
+  sim.issue(Command{7.0, 0.0, false});  // no feedback phase: the caller's command
+  ASSERT_GE(loop.plant.log.size(), 2u);
+  EXPECT_EQ(loop.plant.log[0].u1_mps, 0.0);  // tick 0: nothing has arrived yet
+  EXPECT_EQ(loop.plant.log[1].tick, 5);
+  EXPECT_EQ(loop.plant.log[1].u1_mps, 7.0);
+  EXPECT_EQ(loop.recorder.samples().front().command.u1_mps, 7.0);
+  EXPECT_EQ(loop.recorder.samples().front().times.controller_feedback_us, 0.0);
+}
+
 TEST(Simulator, RejectsASamplePeriodThatIsNotAWholeNumberOfActuationPeriods) {
   Loop loop;
   EXPECT_THROW(loop.run(0.003, 1.0), SimulatorError);
