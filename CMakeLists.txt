@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FIELDTRACK_NATIVE "Tune for this CPU (-march=native); the default build is portable" OFF)
 option(FIELDTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FIELDTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FIELDTRACK_PYTHON "Build the Python module fieldtrack (pybind11, NumPy)" ON)
 
 add_compile_options(-Wall -Wextra -Werror)
 # Never -ffast-math: determinism and IEEE semantics are part of the contract
@@ -67,6 +68,20 @@ add_subdirectory(estimator)
 add_subdirectory(controller)
 add_subdirectory(render)
 add_subdirectory(experiments)
+
+# The Python module links the static libraries into a shared object, so their code must be
+# position-independent; -fno-semantic-interposition lets the compiler call and inline the
+# libraries' own functions directly, as in the executable (docs/results.md, Python module).
+set(FIELDTRACK_LIBRARIES ft_engine ft_terrain ft_vehicle ft_estimator ft_controller ft_render
+                         ft_video ft_experiments ft_cli)
+if(FIELDTRACK_PYTHON)
+  foreach(t ${FIELDTRACK_LIBRARIES})
+    set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${t} PRIVATE -fno-semantic-interposition)
+  endforeach()
+  set(FIELDTRACK_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)  # the package in the build tree
+  add_subdirectory(python)
+endif()
 
 include(cmake/install.cmake)
 

@@ -9,7 +9,8 @@ packages="build-essential cmake pkg-config git ca-certificates
   libcairo2-dev fonts-dejavu-core libbullet-dev
   libosmesa6-dev libegl-dev libegl-mesa0
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
-  slurm-wlm munge"
+  slurm-wlm munge
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
 
 missing=""
 for p in $packages; do
