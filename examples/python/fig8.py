@@ -39,12 +39,15 @@ def main():
 
     fig, axes = plt.subplots(len(CONFIGURATIONS), 1, figsize=(7.0, 2.2 * len(CONFIGURATIONS)),
                              sharex=True, sharey=True, constrained_layout=True)
+    scored_max = 0.0
     for ax, (label, overrides) in zip(axes, CONFIGURATIONS):
         runs = [fieldtrack.run(preset=args.preset, seed=seed, set=overrides)
                 for seed in range(1, args.seeds + 1)]
         t = runs[0].samples["t_s"]
         true_err = np.array([r.samples["time_error_true_m"] for r in runs])
         est_err = np.array([r.samples["time_error_est_m"] for r in runs])
+        scored = runs[0].samples["segment"] != "approach"
+        scored_max = max(scored_max, float(true_err[:, scored].max()), float(est_err[:, scored].max()))
         headland = runs[0].samples["segment"] == "headland"
         edges = np.flatnonzero(np.diff(np.r_[0, headland.astype(int), 0]))
         for a, b in zip(edges[::2], edges[1::2]):
@@ -58,6 +61,8 @@ def main():
                      % (label, float(np.median(means)), len(runs)), fontsize=9)
         ax.set_ylabel("error [m]")
         print("%s: mean true error per seed %s m" % (label, " ".join("%.4f" % m for m in means)))
+    # The scored window sets the scale; the approach from the start offset runs off the top.
+    axes[0].set_ylim(0.0, 1.1 * scored_max)
     axes[0].legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("time [s] (headland turns shaded)")
     fig.savefig(args.out, dpi=150)
