@@ -270,7 +270,8 @@ def batch(scenario=None, preset=None, set=None, file=None, runs=1, vary=(), jobs
     progress on the terminal) and returns batch_summary.json as a dict (a shard: None).
 
     The children run `python3 -m fieldtrack --import MODULE ... run`, importing `imports` and the
-    modules of the Python components registered here, so a batch can select them. Ctrl-C stops
+    modules of the Python components registered here, so a batch can select them (this package's
+    folder and the working folder are put on os.environ["PYTHONPATH"] for them). Ctrl-C stops
     the children as the command line does and raises KeyboardInterrupt.
     """
     if out is None:

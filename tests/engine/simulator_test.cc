@@ -118,7 +118,7 @@ TEST(Simulator, SteppingOneSampleAtATimeGivesTheSameActuationsAsRun) {
   sim.start();
   int samples = 0;
   while (!sim.finished()) {
-    EXPECT_EQ(sim.current().t_s, 0.2 * samples);
+    EXPECT_EQ(sim.current().t_s, static_cast<double>(200 * samples) * (1.0 / 1000.0));  // tick * dt
     sim.issue(sim.feedback());
     ++samples;
   }

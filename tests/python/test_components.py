@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 import fieldtrack
-import trivial_components
+import trivial_components  # noqa: F401  (registers test_constant and test_gps_only)
 from conftest import HERE
 
 
@@ -31,7 +31,8 @@ def test_a_batch_runs_a_python_controller_in_its_children(tmp_path):
     for r in runs:
         assert r.summary["controller"] == "test_constant"
         assert np.all(r.samples["cmd_u1_mps"] == 1.0)
-    assert summary is not None and "alternatives" in summary or summary
+    assert summary["complete"] is True
+    assert summary["runs"]["ok"] == 2 and summary["runs"]["failed"] == 0
 
 
 def test_python_m_fieldtrack_imports_a_module_and_runs_the_cli(tmp_path):
@@ -46,4 +47,3 @@ def test_python_m_fieldtrack_imports_a_module_and_runs_the_cli(tmp_path):
     assert bad.returncode == 2
     assert "nmpc.horizon" in bad.stderr
     assert not (tmp_path / "x").exists()
-    assert trivial_components.Constant  # the module the children imported by file
