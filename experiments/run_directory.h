@@ -56,6 +56,9 @@ struct RunDirectoryOptions {
   bool log_measurements = false;  ///< also write measurements.csv
 };
 
+/// timing.csv of a run: the wall-clock phase times of every sample [us].
+std::string timingCsv(const RunResult& r);
+
 /// summary.json of a run. The phase timings are named after the registered components
 /// (`<estimator>_estimation`, `<estimator>_preparation`, `<controller>_feedback`,
 /// `<controller>_preparation`), for components with phases.
