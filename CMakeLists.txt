@@ -16,6 +16,25 @@ option(FIELDTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FIELDTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Werror)
+
+# Sanitizer flavour (docs/design.md, "Sanitizer and fuzz builds"): e.g. address,undefined. -O1 keeps
+# it fast enough for the whole test suite; UBSan does not recover, so undefined behaviour fails
+# the test that meets it. Its own build directory (build-asan), never the Release one.
+set(FIELDTRACK_SANITIZE "" CACHE STRING "Sanitizers to build with (e.g. address,undefined); empty: none")
+# libFuzzer targets (tests/fuzz/), clang only: -fsanitize=fuzzer,address,undefined.
+option(FIELDTRACK_FUZZ "Build the libFuzzer targets of the parsers (clang, build-fuzz)" OFF)
+if(FIELDTRACK_FUZZ AND NOT FIELDTRACK_SANITIZE)
+  set(FIELDTRACK_SANITIZE "address,undefined")
+endif()
+if(FIELDTRACK_SANITIZE)
+  add_compile_options(-O1 -g -fno-omit-frame-pointer -fsanitize=${FIELDTRACK_SANITIZE}
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${FIELDTRACK_SANITIZE} -fno-sanitize-recover=all)
+  if(FIELDTRACK_FUZZ)
+    # The libraries get the coverage instrumentation; only the fuzz targets link libFuzzer's main.
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()
 # Never -ffast-math: determinism and IEEE semantics are part of the contract
 # (docs/design.md, section 10).
 if(FIELDTRACK_NATIVE)
@@ -41,6 +60,9 @@ if(FIELDTRACK_NATIVE)
   set(FIELDTRACK_BUILD_FLAVOUR "${CMAKE_BUILD_TYPE}, native")
 else()
   set(FIELDTRACK_BUILD_FLAVOUR "${CMAKE_BUILD_TYPE}, portable")
+endif()
+if(FIELDTRACK_SANITIZE)
+  string(APPEND FIELDTRACK_BUILD_FLAVOUR ", sanitize=${FIELDTRACK_SANITIZE}")
 endif()
 set(FIELDTRACK_VERSION_ARGS
     -DTEMPLATE=${CMAKE_SOURCE_DIR}/engine/version.h.in
@@ -73,4 +95,7 @@ include(cmake/install.cmake)
 if(FIELDTRACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FIELDTRACK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -3,6 +3,9 @@
 // its headers are not warning-clean under -Wall -Wextra, and this project builds with -Werror.
 
 #pragma GCC diagnostic push
+#ifdef __clang__  // the fuzz build: clang knows no -Wclass-memaccess
+#pragma GCC diagnostic ignored "-Wunknown-warning-option"
+#endif
 #pragma GCC diagnostic ignored "-Wall"
 #pragma GCC diagnostic ignored "-Wextra"
 #pragma GCC diagnostic ignored "-Wunused-parameter"

@@ -14,7 +14,7 @@ ft_add_test(batch_test SOURCES batch_test.cc batch_test_support.cc
             LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(batch_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
 add_dependencies(batch_test fieldtrack)
-ft_add_test(batch_slurm_test SOURCES batch_slurm_test.cc batch_test_support.cc
+ft_add_test(batch_slurm_test USES_STD_REGEX SOURCES batch_slurm_test.cc batch_test_support.cc
             LIBS nlohmann_json::nlohmann_json LABELS slurm)
 target_compile_definitions(batch_slurm_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>"
                            HOLD_PLUGIN="$<TARGET_FILE:test_hold_plugin>"
@@ -49,5 +49,5 @@ set_target_properties(plugin_test PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_not_a_plugin
                  test_bad_key_plugin)
 ft_add_test(registry_test SOURCES registry_test.cc LIBS ft_experiments)
-ft_add_test(outputs_doc_test SOURCES outputs_doc_test.cc LIBS ft_experiments)
+ft_add_test(outputs_doc_test USES_STD_REGEX SOURCES outputs_doc_test.cc LIBS ft_experiments)
 target_compile_definitions(outputs_doc_test PRIVATE FIELDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
