@@ -523,6 +523,8 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
   return 0;
 }
 
+BatchPlan readBatchManifest(const std::string& dir) { return planFromManifest(dir); }
+
 int mergeBatch(const std::string& dir_text) {
   const fs::path dir(dir_text);
   const BatchPlan plan = planFromManifest(dir);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/batch_plan.h"
 #include "experiments/scenario.h"
 
 namespace ft {
@@ -39,6 +40,12 @@ int runBatch(const Scenario& base, const BatchOptions& options);
 /// manifest and run directories. Returns 0 when no run is missing; 1 otherwise, after writing
 /// the outputs marked incomplete and naming the missing runs and shards on stderr.
 int mergeBatch(const std::string& dir);
+
+/// The plan that DIR/batch_manifest.json records, as `batch --merge DIR` reads it (loading the
+/// plug-ins it names). Throws ScenarioError naming the manifest when it is missing, malformed or
+/// holds an invalid plan, std::runtime_error naming it when it cannot be read or is not JSON, and
+/// PluginError for a plug-in it names that does not load. Writes nothing.
+BatchPlan readBatchManifest(const std::string& dir);
 
 /// Environment variable whose value (words split at spaces) is put before the `fieldtrack run`
 /// command of every child, e.g. "nice -n 10" or "valgrind -q".

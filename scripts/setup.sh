@@ -9,7 +9,8 @@ packages="build-essential cmake pkg-config git ca-certificates
   libcairo2-dev fonts-dejavu-core libbullet-dev
   libosmesa6-dev libegl-dev libegl-mesa0
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
-  slurm-wlm munge"
+  slurm-wlm munge
+  clang libclang-rt-14-dev python3"
 
 missing=""
 for p in $packages; do
