@@ -139,7 +139,14 @@ BatchPlan planFromManifest(const fs::path& dir) {
     for (const auto& [key, value] : j.at("scenario").items()) {
       sc.set(key, value.get<std::string>(), path.string());
     }
-    return BatchPlan(sc, j.at("runs").get<int>(), j.at("vary").get<std::vector<std::string>>());
+    const int runs = j.at("runs").get<int>();
+    const auto vary = j.at("vary").get<std::vector<std::string>>();
+    try {
+      return BatchPlan(sc, runs, vary);
+    } catch (const ScenarioError& e) {  // it names "--runs" or "--vary": say they came from here
+      throw ScenarioError(path.string(), e.key(),
+                          std::string("the batch manifest holds an invalid batch: ") + e.what());
+    }
   } catch (const Json::exception& e) {  // a missing field, or one of the wrong type
     throw ScenarioError(path.string(), "", std::string("malformed batch manifest: ") + e.what());
   }

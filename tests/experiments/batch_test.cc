@@ -250,6 +250,24 @@ TEST(Batch, AMalformedManifestIsNamedNotCrashedOn) {
   }
 }
 
+TEST(Batch, AManifestHoldingAnInvalidPlanIsNamed) {
+  // The plan's own errors name "--runs" or "--vary ...", options a merge is not given: the
+  // manifest must be named as where they came from.
+  const fs::path dir = freshDir("ft_batch_manifest_plan") / "b";
+  fs::create_directories(dir);
+  for (const char* manifest : {R"({"runs": 0, "vary": [], "scenario": {}})",
+                               R"({"runs": 1, "vary": ["no.such.key=1,2"], "scenario": {}})"}) {
+    std::ofstream(dir / "batch_manifest.json") << manifest;
+    const auto r = fieldtrack("batch --merge " + dir.string());
+    EXPECT_NE(r.exit_code, 0) << manifest;
+    EXPECT_NE(r.output.find((dir / "batch_manifest.json").string() +
+                            ": the batch manifest holds an invalid batch: "),
+              std::string::npos)
+        << manifest << "\n"
+        << r.output;
+  }
+}
+
 TEST(Batch, BadOptionsAreErrorsThatWriteNothing) {
   const fs::path root = freshDir("ft_batch_bad");
   const struct {
