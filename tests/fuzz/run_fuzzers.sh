@@ -5,6 +5,7 @@
 # is kept in OUT_DIR/<target>/ as crash-*, timeout-* or leak-*.
 #   tests/fuzz/run_fuzzers.sh BUILD_FUZZ CORPUS_DIR OUT_DIR SECONDS [RUNS]
 # Prints one line per target: executions, seconds, corpus size. Exits non-zero when any failed.
+# FUZZ_TARGETS="a b" runs only those.
 set -eu
 build=$(realpath "$1")
 corpus=$(realpath "$2")
@@ -12,7 +13,7 @@ mkdir -p "$3"
 out=$(realpath "$3")
 seconds=$4
 runs=${5:-0}
-targets="scenario_yaml set_spec vary_spec reference_csv batch_manifest failure_json samples_csv"
+targets=${FUZZ_TARGETS:-"scenario_yaml set_spec vary_spec reference_csv batch_manifest failure_json samples_csv"}
 
 one() {
   t=$1
