@@ -10,7 +10,8 @@ packages="build-essential cmake pkg-config git ca-certificates
   libosmesa6-dev libegl-dev libegl-mesa0
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   slurm-wlm munge
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  clang libclang-rt-14-dev"
 
 missing=""
 for p in $packages; do
