@@ -4,11 +4,49 @@
 // ticks, and every sample period the sensors sample, the estimator's estimation phase and the
 // controller's feedback phase run, then both preparation phases.
 
+#include <cstdint>
 #include <string>
 
 #include "engine/types.h"
 
 namespace ft {
+
+/// Why the loop stopped the tractor for good (docs/design.md, section 2, "Safe stops"). kNone
+/// while it drives. Each reason is a check on what the tractor itself knows (measurements,
+/// estimate, command, reference), never on the ground truth.
+enum class SafeStopReason : std::uint8_t {
+  kNone,
+  kQpFailures,    ///< the controller's QP failed its limit of times in a row
+  kGpsLost,       ///< no valid GPS fix for longer than the limit
+  kSensorFrozen,  ///< a noisy sensor's reading has not changed for longer than the limit
+  kSensorStale,   ///< a sensor's time stamp has not advanced for longer than the limit
+  kDivergence,    ///< the estimated position is farther from the reference than the limit
+  kLeftField,     ///< the estimated position left the field (the reference's box and a margin)
+  kStalled,       ///< commanded to drive, the tractor has not moved for longer than the limit
+};
+
+/// The reason's name in summary.json and in the report.
+inline const char* safeStopReasonName(SafeStopReason r) {
+  switch (r) {
+    case SafeStopReason::kNone:
+      return "none";
+    case SafeStopReason::kQpFailures:
+      return "qp_failures";
+    case SafeStopReason::kGpsLost:
+      return "gps_lost";
+    case SafeStopReason::kSensorFrozen:
+      return "sensor_frozen";
+    case SafeStopReason::kSensorStale:
+      return "sensor_stale";
+    case SafeStopReason::kDivergence:
+      return "divergence";
+    case SafeStopReason::kLeftField:
+      return "left_field";
+    case SafeStopReason::kStalled:
+      return "stalled";
+  }
+  return "unknown";
+}
 
 /// Solver health of one sample, recorded by the simulator (docs/design.md, section 6).
 struct SolverHealth {
@@ -30,6 +68,20 @@ struct EstimatorHealth {
   double chi2 = 0.0;                  ///< weighted residual sum of squares of the window
   bool param_out_of_bounds = false;   ///< the unclamped (kappa, mu) left [p_min, p_max]
   ParamVec p_raw = ParamVec::Ones();  ///< unclamped (kappa, mu) before any safety clamp [-]
+  int rejected_readings = 0;          ///< non-finite readings kept from the estimator [-]
+};
+
+/// The loop's health checks (docs/design.md, section 2, "Safe stops"), consulted by the
+/// simulator after every feedback phase with what the tractor itself knows.
+class Supervisor {
+ public:
+  virtual ~Supervisor() = default;
+  /// kNone while the tractor may drive on; otherwise why it must stop for good. The command is
+  /// the one the controller has just issued. No allocation.
+  virtual SafeStopReason check(const Measurement& y, const Estimate& estimate,
+                               const Command& command, double t_s) = 0;
+  /// What tripped the last check that returned a reason, in words (after the run).
+  virtual std::string detail() const { return {}; }
 };
 
 /// Where the ground truth comes from: the plant, and nothing else. Only the `truth` estimator and

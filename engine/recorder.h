@@ -25,6 +25,8 @@ struct SampleRecord {
   Command command;
   SolverHealth controller;
   EstimatorHealth estimator;
+  /// Set from the sample at which the loop stopped the tractor for good, to the end.
+  SafeStopReason safe_stop = SafeStopReason::kNone;
   PhaseTimes times;
 };
 

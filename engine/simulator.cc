@@ -60,12 +60,13 @@ double microseconds(std::chrono::steady_clock::time_point a,
 }  // namespace
 
 Simulator::Simulator(const SimulatorOptions& options, Plant& plant, Estimator& estimator,
-                     Controller& controller, Recorder& recorder)
+                     Controller& controller, Recorder& recorder, Supervisor* supervisor)
     : options_(options),
       plant_(plant),
       estimator_(estimator),
       controller_(controller),
       recorder_(recorder),
+      supervisor_(supervisor),
       ticks_per_actuation_(
           wholeTicks(options.actuation_period_s, options.physics_rate_hz, "actuation period")),
       ticks_per_sample_(
@@ -74,6 +75,27 @@ Simulator::Simulator(const SimulatorOptions& options, Plant& plant, Estimator& e
   if (ticks_per_sample_ % ticks_per_actuation_ != 0) {
     throw SimulatorError("the sample period must be a whole number of actuation periods");
   }
+}
+
+Command Simulator::actuated(const Command& in_force, double t_s) {
+  const ActuatorFault& f = options_.actuator_fault;
+  const bool in_window = f.mode != ActuatorFault::Mode::kNone && f.start_s >= 0.0 &&
+                         t_s >= f.start_s - 1e-9 && t_s < f.start_s + f.duration_s - 1e-9;
+  if (!in_window) {
+    frozen_valid_ = false;
+    return in_force;
+  }
+  Command c = in_force;
+  if (f.mode == ActuatorFault::Mode::kFreeze) {
+    if (!frozen_valid_) frozen_ = in_force;
+    frozen_valid_ = true;
+    c.u1_mps = frozen_.u1_mps;
+    c.u2_radps = frozen_.u2_radps;
+  } else {
+    c.u1_mps = std::clamp(c.u1_mps, -f.speed_max_mps, f.speed_max_mps);
+    c.u2_radps = std::clamp(c.u2_radps, -f.steer_rate_max_radps, f.steer_rate_max_radps);
+  }
+  return c;
 }
 
 double Simulator::run() {
@@ -85,6 +107,7 @@ double Simulator::run() {
   // the sample period): it is queued, never overwritten, so every command takes effect in order.
   CommandQueue in_flight;
   Command in_force;  // what the actuators hold; zero until the first command arrives
+  SafeStopReason stop = SafeStopReason::kNone;  // latched: a safe stop is for good
 
   const auto start = Clock::now();
   for (long tick = 0; tick <= total_ticks_; ++tick) {
@@ -99,6 +122,15 @@ double Simulator::run() {
       const auto t1 = Clock::now();
       rec.command = controller_.feedback(rec.estimate, rec.t_s);
       const auto t2 = Clock::now();
+      if (stop == SafeStopReason::kNone) {
+        if (controller_.health().safe_stop) {
+          stop = SafeStopReason::kQpFailures;
+        } else if (supervisor_ != nullptr) {
+          stop = supervisor_->check(rec.y, rec.estimate, rec.command, rec.t_s);
+        }
+      }
+      if (stop != SafeStopReason::kNone) rec.command = Command{0.0, 0.0, true};
+      rec.safe_stop = stop;
       estimator_.prepare(rec.command);
       const auto t3 = Clock::now();
       controller_.prepare(rec.t_s + options_.sample_period_s);
@@ -126,7 +158,7 @@ double Simulator::run() {
     if (tick % ticks_per_actuation_ == 0) {
       // Of the commands due by now, the newest is the one in force.
       while (in_flight.due(tick)) in_force = in_flight.pop().command;
-      plant_.actuate(in_force);
+      plant_.actuate(actuated(in_force, static_cast<double>(tick) * dt));
     }
     plant_.step(dt);
   }

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 namespace ft {
 
@@ -73,6 +74,12 @@ struct Measurement {
   double delta_rad = 0.0;  ///< steering potentiometer, bicycle-equivalent [rad]
   double u1_mps = 0.0;     ///< wheel speed over the last interval [m/s]
   double u2_radps = 0.0;   ///< steering rate over the last interval [rad/s]
+  /// When each sensor last produced a new reading [s]: t_s for a sensor that updates every
+  /// sample, older for one that has stopped updating; NaN where the plant gives no stamps.
+  double gps_stamp_s = std::numeric_limits<double>::quiet_NaN();
+  double delta_stamp_s = std::numeric_limits<double>::quiet_NaN();
+  double u1_stamp_s = std::numeric_limits<double>::quiet_NaN();
+  double u2_stamp_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Ground truth the plant exposes at a sample (docs/design.md, section 8).

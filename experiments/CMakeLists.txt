@@ -6,6 +6,9 @@ add_library(ft_experiments
   bench.cc
   bootstrap.cc
   components.cc
+  fault_campaign.cc
+  fault_profile.cc
+  health.cc
   metrics.cc
   plugin.cc
   process_pool.cc

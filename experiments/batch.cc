@@ -20,6 +20,7 @@
 #include "experiments/batch_plan.h"
 #include "experiments/batch_progress.h"
 #include "experiments/batch_summary.h"
+#include "experiments/fault_campaign.h"
 #include "experiments/plugin.h"
 #include "experiments/process_pool.h"
 #include "experiments/run.h"
@@ -49,6 +50,7 @@ Json manifestJson(const BatchPlan& plan) {
   Json vary = Json::array();
   for (const VarySpec& s : plan.specs()) vary.push_back(s.text);
   j["vary"] = vary;
+  j["faults"] = plan.faults();
   j["run_count"] = plan.runCount();
   Json alternatives = Json::array();
   for (const Alternative& a : plan.alternatives()) alternatives.push_back(a.label);
@@ -89,6 +91,13 @@ void compareManifests(const fs::path& path, const Json& found, const Json& wante
                           "this batch directory holds a batch made with " +
                               joined(found.value("vary", Json::array())) + "; this command has " +
                               joined(wanted["vary"]) + advice);
+    }
+    if (found.value("faults", std::string("none")) != wanted["faults"].get<std::string>()) {
+      throw ScenarioError(where, "",
+                          "this batch directory holds a batch with --faults " +
+                              found.value("faults", std::string("none")) +
+                              "; this command has --faults " + wanted["faults"].get<std::string>() +
+                              advice);
     }
     if (found.value("plugins", Json::array()) != wanted["plugins"]) {
       throw ScenarioError(where, "",
@@ -139,7 +148,8 @@ BatchPlan planFromManifest(const fs::path& dir) {
     for (const auto& [key, value] : j.at("scenario").items()) {
       sc.set(key, value.get<std::string>(), path.string());
     }
-    return BatchPlan(sc, j.at("runs").get<int>(), j.at("vary").get<std::vector<std::string>>());
+    return BatchPlan(sc, j.at("runs").get<int>(), j.at("vary").get<std::vector<std::string>>(),
+                     j.value("faults", std::string("none")));
   } catch (const Json::exception& e) {  // a missing field, or one of the wrong type
     throw ScenarioError(path.string(), "", std::string("malformed batch manifest: ") + e.what());
   }
@@ -243,7 +253,8 @@ std::vector<int> writeOutputs(const fs::path& dir, const BatchPlan& plan) {
   writeFileAtomically(dir / "batch.csv", batchCsv(plan, records));
   writeFileAtomically(dir / "batch_error_samples.csv",
                       errorSamplesCsv(plan, records, dir.string()));
-  const Json summary = batchSummaryJson(plan, records);
+  Json summary = batchSummaryJson(plan, records);
+  if (plan.faults() != "none") summary["faults"] = faultCampaignJson(plan, records, dir.string());
   writeFileAtomically(dir / "batch_summary.json", summary.dump(2) + "\n");
   writeBatchFigures(dir.string());
 
@@ -267,8 +278,27 @@ std::vector<int> writeOutputs(const fs::path& dir, const BatchPlan& plan) {
         fmt(h["median"]).c_str(), fmt(h["median_ci95"][0]).c_str(),
         fmt(h["median_ci95"][1]).c_str());
   }
+  if (summary.contains("faults")) {
+    const Json& f = summary["faults"];
+    const Json& r = f["recovery"];
+    std::printf(
+        "  faults (%s): %d crashed, %d runs with non-finite output, %d of %d safe stops "
+        "explained; recovery p95 %s s over %d runs (%d within the window); contract %s\n",
+        f["profile"].get<std::string>().c_str(), f["crashed"].get<int>(),
+        f["nonfinite_runs"].get<int>(), f["safe_stops_explained"].get<int>(),
+        f["safe_stops"].get<int>(),
+        r["p95_s"].is_number() ? std::to_string(r["p95_s"].get<double>()).c_str() : "-",
+        r["measured"].get<int>(), r["within_window"].get<int>(),
+        f["contract_met"].get<bool>() ? "met" : "BROKEN");
+  }
   std::fflush(stdout);
   return missing;
+}
+
+/// Whether the batch's fault contract, if it has one, holds (after writeOutputs).
+bool faultContractHolds(const fs::path& dir) {
+  const Json s = readJsonFile(dir / "batch_summary.json");
+  return !s.contains("faults") || s["faults"].value("contract_met", false);
 }
 
 std::string shardMarkerName(int index, int count) {
@@ -481,7 +511,7 @@ void writeShardMarker(const fs::path& dir, const OwnedRuns& owned) {
 }  // namespace
 
 int runBatch(const Scenario& base, const BatchOptions& options) {
-  const BatchPlan plan(base, options.runs, options.vary);
+  const BatchPlan plan(base, options.runs, options.vary, options.faults);
   const OwnedRuns owned = ownedRuns(plan, options.shard);
   if (options.jobs < 0) {
     throw ScenarioError("--jobs", "", "expected at least 1, found " + std::to_string(options.jobs));
@@ -520,7 +550,7 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
     return 0;
   }
   writeOutputs(dir, plan);
-  return 0;
+  return faultContractHolds(dir) ? 0 : 1;
 }
 
 int mergeBatch(const std::string& dir_text) {

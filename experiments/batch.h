@@ -28,11 +28,13 @@ struct BatchOptions {
   std::string shard;              ///< "" or "I/N"
   std::string out_dir;
   std::vector<std::string> plugins;  ///< plug-ins every run loads (absolute paths)
+  std::string faults = "none";       ///< the fault profile (fault_profile.h)
 };
 
 /// Runs (or resumes) the batch of `base` into options.out_dir. Returns the exit status: 0 when
 /// every run of the slice has ended (failed runs are recorded, not fatal), 128 + signal when
-/// stopped. Bad options throw ScenarioError before anything is written.
+/// stopped, 1 when a fault campaign's contract is broken (fault_campaign.h). Bad options throw
+/// ScenarioError before anything is written.
 int runBatch(const Scenario& base, const BatchOptions& options);
 
 /// Writes batch.csv, batch_summary.json and batch_error_samples.csv of the batch in `dir` from its

@@ -1,5 +1,7 @@
 #include "experiments/batch_plan.h"
 
+#include "experiments/fault_profile.h"
+
 #include <algorithm>
 #include <charconv>
 #include <system_error>
@@ -11,8 +13,10 @@ constexpr int kSeedBits = 53;
 
 }  // namespace
 
-BatchPlan::BatchPlan(Scenario base, int seeds, const std::vector<std::string>& vary_args)
-    : base_(std::move(base)), seeds_(seeds) {
+BatchPlan::BatchPlan(Scenario base, int seeds, const std::vector<std::string>& vary_args,
+                     std::string faults)
+    : base_(std::move(base)), seeds_(seeds), faults_(std::move(faults)) {
+  drawFaultProfile(faults_, 0, "");  // an unknown profile is refused before anything runs
   if (seeds < 1) {
     throw ScenarioError("--runs", "", "expected at least 1 run, found " + std::to_string(seeds));
   }
@@ -96,6 +100,10 @@ Scenario BatchPlan::scenarioOf(int run) const {
     if (!spec.isDrawn()) continue;
     RandomStream stream(static_cast<std::uint64_t>(seed), "batch.vary." + spec.keys.front());
     sc.set(spec.keys.front(), drawVaryValue(spec, stream), "--vary " + spec.text);
+  }
+  for (const auto& [key, value] :
+       drawFaultProfile(faults_, static_cast<std::uint64_t>(seed), sc.getString("controller"))) {
+    sc.set(key, value, "--faults " + faults_);
   }
   return sc;
 }

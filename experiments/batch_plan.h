@@ -34,13 +34,17 @@ class BatchPlan {
  public:
   /// Parses the `--vary` arguments against `base` (ScenarioError naming the spec) and refuses a
   /// key varied twice. `seeds` >= 1.
-  BatchPlan(Scenario base, int seeds, const std::vector<std::string>& vary_args);
+  /// @param faults a fault profile (fault_profile.h): every run's scenario gets the faults the
+  ///        profile draws from its run seed, after the --vary settings.
+  BatchPlan(Scenario base, int seeds, const std::vector<std::string>& vary_args,
+            std::string faults = "none");
 
   const Scenario& base() const { return base_; }
   int seeds() const { return seeds_; }
   const std::vector<VarySpec>& specs() const { return specs_; }
   const std::vector<Alternative>& alternatives() const { return alternatives_; }
   std::uint64_t batchSeed() const;
+  const std::string& faults() const { return faults_; }
 
   /// seeds() x alternatives().size().
   int runCount() const;
@@ -54,7 +58,7 @@ class BatchPlan {
   std::vector<std::string> variedKeys() const;
   /// The value of each variedKeys() entry in run `run`.
   std::vector<std::string> variedValues(int run) const;
-  /// The resolved scenario of run `run`: base, run seed, alternative, drawn values.
+  /// The resolved scenario of run `run`: base, run seed, alternative, drawn values, faults.
   Scenario scenarioOf(int run) const;
 
   /// Shard `index` (1-based) of `count`: the runs [floor((i-1) R / n), floor(i R / n)).
@@ -65,6 +69,7 @@ class BatchPlan {
   int seeds_ = 0;
   std::vector<VarySpec> specs_;
   std::vector<Alternative> alternatives_;
+  std::string faults_;
 };
 
 /// Parses "I/N" (1 <= I <= N); ScenarioError naming `--shard` otherwise.

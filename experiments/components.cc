@@ -3,6 +3,7 @@
 #include "controller/controller_registry.h"
 #include "controller/reference_registry.h"
 #include "estimator/estimator_registry.h"
+#include "estimator/measurement_guard.h"
 #include "terrain/terrain.h"
 #include "vehicle/plant_registry.h"
 
@@ -39,9 +40,10 @@ LoopComponents::LoopComponents(const Scenario& sc)
       controller_name(sc.getString("controller")) {
   const bool fixed_params = sc.getBool("nmpc.fixed_params");
   plant = plantRegistry().get(plant_name, "plant").make(sc, plantContext(sc, reference));
-  estimator = estimatorRegistry()
-                  .get(estimator_name, "estimator")
-                  .make(sc, EstimatorContext{model, *plant, fixed_params});
+  estimator = std::make_unique<MeasurementGuard>(
+      estimatorRegistry()
+          .get(estimator_name, "estimator")
+          .make(sc, EstimatorContext{model, *plant, fixed_params}));
   controller = controllerRegistry()
                    .get(controller_name, "controller")
                    .make(sc, ControllerContext{model, reference, fixed_params});

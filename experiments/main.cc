@@ -203,6 +203,10 @@ void add(CLI::App& root, BatchCommand& c) {
                    "choice(v1,v2,...) drawn per seed, or key=v1,v2,... alternatives crossed with "
                    "the seeds (k1+k2=v1+w1,v2+w2 sets keys together); repeatable")
       ->allow_extra_args(false);
+  c.app->add_option("--faults", c.options.faults,
+                    "fault profile: none, or random (per run, a combination of sensor, actuator, "
+                    "solver and start faults drawn from the run's seed and written into its "
+                    "scenario)");
   c.app->add_option("--shard", c.options.shard,
                     "run only the I-th of N slices of the runs, I/N (1-based), into --out");
   c.app->add_option("--out", c.options.out_dir, "batch directory to write (and resume)");
@@ -214,8 +218,8 @@ int execute(BatchCommand& c) {
   CLI::App* b = c.app;
   if (!c.merge.empty()) {
     if (b->count("--runs") + b->count("--out") + b->count("--vary") + b->count("--shard") +
-            b->count("--set") + b->count("--preset") + b->count("--seed") + b->count("scenario") +
-            b->count("--plugin") >
+            b->count("--faults") + b->count("--set") + b->count("--preset") + b->count("--seed") +
+            b->count("scenario") + b->count("--plugin") >
         0) {
       std::cerr << "fieldtrack batch: --merge DIR takes no other options (the batch's own "
                    "are in DIR/batch_manifest.json)\n";

@@ -60,6 +60,7 @@ std::string runReport(const Scenario& sc, const RunResult& r) {
        cell(m.time_error_true.all.mean) + "      " + cell(m.time_error_est.all.max) + " / " +
        cell(m.time_error_true.all.max) + "      0.39 / -\n";
   for (const std::string& n : m.notes) s += "  note: " + n + "\n";
+  s += "health: " + r.health.verdict + "\n";
   return s;
 }
 

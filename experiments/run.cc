@@ -1,7 +1,11 @@
 #include "experiments/run.h"
 
+#include "controller/loop_supervisor.h"
 #include "engine/simulator.h"
 #include "experiments/components.h"
+#include "experiments/fault_profile.h"
+
+#include <cmath>
 #include "fieldtrack/version.h"
 
 namespace ft {
@@ -22,6 +26,45 @@ MetricsOptions metricsOptionsFrom(const ScenarioReader& sc) {
   return o;
 }
 
+HealthOptions healthOptionsFrom(const ScenarioReader& sc) {
+  HealthOptions o;
+  o.scoring_start_s = sc.getDouble("scoring.start_s");
+  o.sample_period_s = sc.getDouble("sample.period_s");
+  o.speed_max_mps = sc.getDouble("nmpc.speed_max_mps");
+  o.bound_tolerance_mps = sc.getDouble("health.bound_tolerance_mps");
+  o.speed_margin_mps = sc.getDouble("health.speed_margin_mps");
+  o.hold_s = sc.getDouble("health.hold_s");
+  o.recovery_error_m = sc.getDouble("health.recovery_error_m");
+  o.recovery_window_s = sc.getDouble("health.recovery_window_s");
+  for (const FaultWindow& w : faultWindows(sc)) {
+    if (!std::isfinite(w.end_s)) {
+      o.persistent_fault = true;
+    } else if (!(w.end_s <= o.fault_end_s)) {  // NaN at first
+      o.fault_end_s = w.end_s;
+    }
+  }
+  return o;
+}
+
+LoopSupervisorOptions supervisorOptionsFrom(const ScenarioReader& sc) {
+  LoopSupervisorOptions o;
+  o.gps_lost_s = sc.getDouble("safety.gps_lost_s");
+  o.frozen_s = sc.getDouble("safety.frozen_s");
+  o.stale_s = sc.getDouble("safety.stale_s");
+  o.divergence_m = sc.getDouble("safety.divergence_m");
+  o.arm_s = sc.getDouble("scoring.start_s");
+  o.field_margin_m = sc.getDouble("safety.field_margin_m");
+  o.stall_s = sc.getDouble("safety.stall_s");
+  o.stall_distance_m = sc.getDouble("safety.stall_distance_m");
+  o.stall_speed_mps = sc.getDouble("safety.stall_speed_mps");
+  const bool noise = sc.getBool("sensors.noise");
+  o.gps_noisy = noise && sc.getDouble("sensors.gps.sigma_m") > 0.0;
+  o.delta_noisy = noise && sc.getDouble("sensors.steer_angle.sigma_rad") > 0.0;
+  o.u1_noisy = noise && sc.getDouble("sensors.wheel_speed.sigma_mps") > 0.0;
+  o.u2_noisy = noise && sc.getDouble("sensors.steer_rate.sigma_radps") > 0.0;
+  return o;
+}
+
 namespace {
 
 SimulatorOptions simulatorOptionsFrom(const Scenario& sc, const Reference& reference) {
@@ -33,6 +76,15 @@ SimulatorOptions simulatorOptionsFrom(const Scenario& sc, const Reference& refer
   so.duration_s = duration > 0.0 ? duration : reference.duration_s();
   so.latency =
       sc.getString("latency.mode") == "measured" ? LatencyMode::kMeasured : LatencyMode::kNextTick;
+  const std::string mode = sc.getString("actuation.fault.mode");
+  ActuatorFault& f = so.actuator_fault;
+  f.mode = mode == "freeze"     ? ActuatorFault::Mode::kFreeze
+           : mode == "saturate" ? ActuatorFault::Mode::kSaturate
+                                : ActuatorFault::Mode::kNone;
+  f.start_s = sc.getDouble("actuation.fault.start_s");
+  f.duration_s = sc.getDouble("actuation.fault.duration_s");
+  f.speed_max_mps = sc.getDouble("actuation.fault.speed_max_mps");
+  f.steer_rate_max_radps = sc.getDouble("actuation.fault.steer_rate_max_radps");
   return so;
 }
 
@@ -42,9 +94,10 @@ RunResult runScenario(const Scenario& sc, const LoopHooks& hooks) {
   LoopComponents c(sc);
   const SimulatorOptions so = simulatorOptionsFrom(sc, c.reference);
   RunResult r;
+  LoopSupervisor supervisor(supervisorOptionsFrom(sc), c.reference);
   Simulator sim = [&]() {
     try {
-      return Simulator(so, *c.plant, *c.estimator, *c.controller, r.recorder);
+      return Simulator(so, *c.plant, *c.estimator, *c.controller, r.recorder, &supervisor);
     } catch (const SimulatorError& e) {
       // The periods fit or not together; no one key is at fault.
       throw ScenarioError("scenario", "",
@@ -60,6 +113,14 @@ RunResult runScenario(const Scenario& sc, const LoopHooks& hooks) {
   r.duration_s = so.duration_s;
   r.realtime_factor = r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0;
   r.metrics = computeMetrics(r.recorder.samples(), c.reference, metricsOptionsFrom(sc));
+  r.health =
+      computeHealth(r.recorder.samples(), r.metrics.derived, c.reference, healthOptionsFrom(sc));
+  for (SafeStopEvent& e : r.health.safe_stops) {
+    e.detail = e.reason == SafeStopReason::kQpFailures
+                   ? "the controller's QP failed " + sc.text("nmpc.horizon") + " times in a row"
+                   : supervisor.detail();
+  }
+  r.health.verdict = healthVerdict(r.health);
   r.estimator_name = c.estimator_name;
   r.controller_name = c.controller_name;
   r.estimator_has_phases = c.estimator->hasPhases();

@@ -6,17 +6,22 @@
 #include <functional>
 #include <string>
 
+#include "controller/loop_supervisor.h"
 #include "engine/recorder.h"
+#include "experiments/health.h"
 #include "experiments/metrics.h"
 #include "experiments/scenario.h"
 
 namespace ft {
 
 MetricsOptions metricsOptionsFrom(const ScenarioReader& sc);
+HealthOptions healthOptionsFrom(const ScenarioReader& sc);
+LoopSupervisorOptions supervisorOptionsFrom(const ScenarioReader& sc);
 
 struct RunResult {
   Recorder recorder;
   RunMetrics metrics;
+  RunHealth health;
   double duration_s = 0.0;  ///< simulated
   double wall_s = 0.0;      ///< wall time of the closed loop, set-up excluded
   double realtime_factor = 0.0;

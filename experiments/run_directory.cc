@@ -63,6 +63,37 @@ Json trackingJson(const Scenario& sc, const RunMetrics& m) {
           {"approach", {{"duration_s", m.approach_duration_s}, {"max_m", m.approach_max_m}}}};
 }
 
+Json stretchJson(const Stretch& s) {
+  return Json{{"duration_s", s.duration_s},
+              {"t_start_s", number(s.t_start_s)},
+              {"t_end_s", number(s.t_end_s)}};
+}
+
+Json healthJson(const RunHealth& h) {
+  Json stops = Json::array();
+  for (const SafeStopEvent& e : h.safe_stops)
+    stops.push_back(
+        {{"t_s", e.t_s}, {"reason", safeStopReasonName(e.reason)}, {"detail", e.detail}});
+  return {{"reference_speed_held", h.reference_speed_held},
+          {"speed_limited_s", h.speed_limited_s},
+          {"traction_limited_s", h.traction_limited_s},
+          {"longest_traction_limited", stretchJson(h.longest_traction_limited)},
+          {"worst_lag_m", h.worst_lag_m},
+          {"worst_lag_t_s", number(h.worst_lag_t_s)},
+          {"gps_invalid_s", h.gps_invalid_s},
+          {"estimate_invalid_s", h.estimate_invalid_s},
+          {"estimator_qp_failures", h.estimator_qp_failures},
+          {"qp_failures", h.qp_failures},
+          {"readings_rejected", h.readings_rejected},
+          {"nonfinite_values", h.nonfinite_values},
+          {"safe_stops", stops},
+          {"recovery",
+           {{"status", recoveryStatusName(h.recovery.status)},
+            {"fault_end_s", number(h.recovery.fault_end_s)},
+            {"time_s", number(h.recovery.time_s)}}},
+          {"verdict", h.verdict}};
+}
+
 Json timingJson(const RunResult& r) {
   Json timing = Json::object();
   const auto& s = r.recorder.samples();
@@ -210,6 +241,7 @@ Json summaryJson(const Scenario& sc, const RunResult& r) {
                       {"plan_steering_rate_violations", m.plan_steer_rate_violations}};
   j["timing_us"] = timingJson(r);
   j["solver"] = {{"qp_failures", m.qp_failures}, {"safe_stop", m.safe_stop}};
+  j["health"] = healthJson(r.health);
   j["notes"] = m.notes;
   Json plugins = Json::array();
   for (const LoadedPlugin& p : loadedPlugins()) {

@@ -1,6 +1,9 @@
 #include "vehicle/gps_sensor.h"
 
 #include <cmath>
+#include <limits>
+
+#include "vehicle/sensor_fault.h"
 
 namespace ft {
 namespace {
@@ -63,6 +66,32 @@ GpsFix GpsSensor::measure(const Eigen::Vector2d& p_true_m, double t_s, double dt
   }
   fix.position_m = last_valid_m_;
   if (!fix.valid) fix.error_m.setZero();
+  fix.stamp_s = t_s;
+  // The scheduled faults act on the fix the receiver reports; the streams above drew as always.
+  if (inFaultWindow(t_s, o.float_start_s, o.float_episode_s) ||
+      inFaultWindow(t_s, o.jump_start_s, o.jump_duration_s)) {
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+    if (inFaultWindow(t_s, o.float_start_s, o.float_episode_s)) {
+      offset += Eigen::Vector2d(o.float_bias_x_m, o.float_bias_y_m);
+      fix.float_solution = true;
+    }
+    if (inFaultWindow(t_s, o.jump_start_s, o.jump_duration_s))
+      offset += Eigen::Vector2d(o.jump_x_m, o.jump_y_m);
+    if (fix.valid) {
+      fix.position_m += offset;
+      fix.error_m += offset;
+    }
+  }
+  if (inFaultWindow(t_s, o.stale_start_s, o.stale_duration_s) && have_stale_source_) {
+    return last_fix_;
+  }
+  if (inFaultWindow(t_s, o.nonfinite_start_s, o.nonfinite_duration_s)) {
+    fix.position_m.setConstant(std::numeric_limits<double>::quiet_NaN());
+    fix.error_m = fix.position_m;
+    fix.valid = true;
+  }
+  last_fix_ = fix;
+  have_stale_source_ = true;
   return fix;
 }
 

@@ -26,6 +26,19 @@ struct GpsErrorOptions {
   double dropout_duration_mean_s = 1.0;     ///< exponential durations [s]
   double dropout_start_s = -1.0;            ///< a scheduled dropout from here (negative: none) [s]
   double dropout_duration_s = 0.0;          ///< for this long [s]
+  // Scheduled faults (negative start: none), for fault campaigns.
+  double float_start_s = -1.0;        ///< a float-solution episode from here [s]
+  double float_episode_s = 0.0;       ///< for this long [s]
+  double float_bias_x_m = 0.0;        ///< its bias, east [m]
+  double float_bias_y_m = 0.0;        ///< its bias, north [m]
+  double jump_start_s = -1.0;         ///< a multipath jump from here [s]
+  double jump_duration_s = 0.0;       ///< for this long [s]
+  double jump_x_m = 0.0;              ///< its offset, east [m]
+  double jump_y_m = 0.0;              ///< its offset, north [m]
+  double stale_start_s = -1.0;        ///< the receiver repeats its last fix and stamp from here [s]
+  double stale_duration_s = 0.0;      ///< for this long [s]
+  double nonfinite_start_s = -1.0;    ///< valid fixes with a NaN position from here [s]
+  double nonfinite_duration_s = 0.0;  ///< for this long [s]
 };
 
 /// One GPS fix.
@@ -36,6 +49,7 @@ struct GpsFix {
   /// noise on, the scheduled one always.
   bool valid = true;
   bool float_solution = false;  ///< inside a float episode
+  double stamp_s = 0.0;         ///< when the receiver computed this fix [s]
 };
 
 class GpsSensor {
@@ -58,6 +72,8 @@ class GpsSensor {
   double dropout_left_s_ = 0.0;
   Eigen::Vector2d last_valid_m_ = Eigen::Vector2d::Zero();
   bool have_fix_ = false;
+  GpsFix last_fix_;  // what a stale receiver repeats
+  bool have_stale_source_ = false;
 };
 
 }  // namespace ft

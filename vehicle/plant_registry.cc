@@ -22,6 +22,11 @@ ScalarSensorFaultOptions sensorFaultFrom(const ScenarioReader& sc, const std::st
   f.scale = sc.getDouble("sensors." + sensor + ".scale");
   f.stuck_start_s = sc.getDouble("sensors." + sensor + ".stuck_start_s");
   f.stuck_duration_s = sc.getDouble("sensors." + sensor + ".stuck_duration_s");
+  f.stale_start_s = sc.getDouble("sensors." + sensor + ".stale_start_s");
+  f.stale_duration_s = sc.getDouble("sensors." + sensor + ".stale_duration_s");
+  f.nonfinite_start_s = sc.getDouble("sensors." + sensor + ".nonfinite_start_s");
+  f.nonfinite_duration_s = sc.getDouble("sensors." + sensor + ".nonfinite_duration_s");
+  f.nonfinite_inf = sc.getBool("sensors." + sensor + ".nonfinite_inf");
   return f;
 }
 
@@ -32,6 +37,18 @@ void sensorsFrom(const ScenarioReader& sc, SensorSuiteOptions& s) {
   s.gps.sigma_m = sc.getDouble("sensors.gps.sigma_m");
   s.gps.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
   s.gps.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
+  s.gps.float_start_s = sc.getDouble("sensors.gps.float_start_s");
+  s.gps.float_episode_s = sc.getDouble("sensors.gps.float_episode_s");
+  s.gps.float_bias_x_m = sc.getDouble("sensors.gps.float_bias_x_m");
+  s.gps.float_bias_y_m = sc.getDouble("sensors.gps.float_bias_y_m");
+  s.gps.jump_start_s = sc.getDouble("sensors.gps.jump_start_s");
+  s.gps.jump_duration_s = sc.getDouble("sensors.gps.jump_duration_s");
+  s.gps.jump_x_m = sc.getDouble("sensors.gps.jump_x_m");
+  s.gps.jump_y_m = sc.getDouble("sensors.gps.jump_y_m");
+  s.gps.stale_start_s = sc.getDouble("sensors.gps.stale_start_s");
+  s.gps.stale_duration_s = sc.getDouble("sensors.gps.stale_duration_s");
+  s.gps.nonfinite_start_s = sc.getDouble("sensors.gps.nonfinite_start_s");
+  s.gps.nonfinite_duration_s = sc.getDouble("sensors.gps.nonfinite_duration_s");
   s.steer_angle_sigma_rad = sc.getDouble("sensors.steer_angle.sigma_rad");
   s.wheel_speed_sigma_mps = sc.getDouble("sensors.wheel_speed.sigma_mps");
   s.steer_rate_sigma_radps = sc.getDouble("sensors.steer_rate.sigma_radps");

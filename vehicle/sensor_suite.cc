@@ -28,10 +28,14 @@ Measurement SensorSuite::measure(const SensedTruth& truth, double t_s, double dt
   const GpsFix fix = gps_.measure(truth.antenna_W_m, t_s, dt_s);
   y.gps_W_m = fix.position_m;
   y.gps_valid = fix.valid;
+  y.gps_stamp_s = fix.stamp_s;
   const double k = noise_ ? 1.0 : 0.0;
   y.delta_rad = steer_angle_.read(t_s, truth.steer_angle_rad, k);
   y.u1_mps = wheel_speed_.read(t_s, truth.wheel_speed_mps, k);
   y.u2_radps = steer_rate_.read(t_s, truth.steer_rate_radps, k);
+  y.delta_stamp_s = steer_angle_.stamp_s();
+  y.u1_stamp_s = wheel_speed_.stamp_s();
+  y.u2_stamp_s = steer_rate_.stamp_s();
   return y;
 }
 

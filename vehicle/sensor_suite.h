@@ -59,6 +59,7 @@ class SensorSuite {
             const ScalarSensorFaultOptions& fault);
     /// The reading at t_s of the true value; noise_gain 0 switches the noise off.
     double read(double t_s, double truth, double noise_gain);
+    double stamp_s() const { return fault_.stamp_s(); }
 
    private:
     RandomStream rng_;

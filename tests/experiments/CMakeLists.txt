@@ -51,3 +51,10 @@ add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_no
 ft_add_test(registry_test SOURCES registry_test.cc LIBS ft_experiments)
 ft_add_test(outputs_doc_test SOURCES outputs_doc_test.cc LIBS ft_experiments)
 target_compile_definitions(outputs_doc_test PRIVATE FIELDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ft_add_test(health_test SOURCES health_test.cc LIBS ft_experiments)
+ft_add_test(fault_profile_test SOURCES fault_profile_test.cc LIBS ft_experiments)
+# The fault campaign's CI slice: 50 faulted runs, about a minute on two cores.
+ft_add_test(fault_campaign_test SOURCES fault_campaign_test.cc batch_test_support.cc
+            LIBS nlohmann_json::nlohmann_json LABELS faults)
+target_compile_definitions(fault_campaign_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
+add_dependencies(fault_campaign_test fieldtrack)

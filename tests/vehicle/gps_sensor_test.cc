@@ -26,6 +26,42 @@ std::vector<GpsFix> run(const GpsErrorOptions& o, int n, bool noise = true,
   return out;
 }
 
+TEST(GpsSensorTest, ScheduledFaultsActOnTheirWindowsAndLeaveTheRestBitForBit) {
+  GpsErrorOptions o = coreOnly();
+  o.jump_start_s = 2.0;
+  o.jump_duration_s = 1.0;  // fixes 10..14
+  o.jump_x_m = 3.0;
+  o.jump_y_m = -4.0;
+  o.float_start_s = 4.0;
+  o.float_episode_s = 0.4;  // fixes 20, 21
+  o.float_bias_x_m = 0.2;
+  o.stale_start_s = 6.0;
+  o.stale_duration_s = 0.6;  // fixes 30..32 repeat fix 29
+  o.nonfinite_start_s = 8.0;
+  o.nonfinite_duration_s = 0.2;  // fix 40
+  const auto plain = run(coreOnly(), 50);
+  const auto faulted = run(o, 50);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector2d d = faulted[k].position_m - plain[k].position_m;
+    if (k >= 10 && k <= 14) {
+      EXPECT_NEAR(d.x(), 3.0, 1e-12) << k;
+      EXPECT_NEAR(d.y(), -4.0, 1e-12) << k;
+    } else if (k == 20 || k == 21) {
+      EXPECT_NEAR(d.x(), 0.2, 1e-12) << k;
+      EXPECT_TRUE(faulted[k].float_solution);
+    } else if (k >= 30 && k <= 32) {
+      EXPECT_EQ(faulted[k].position_m, plain[29].position_m) << k;
+      EXPECT_DOUBLE_EQ(faulted[k].stamp_s, 0.2 * 29) << k;
+    } else if (k == 40) {
+      EXPECT_FALSE(faulted[k].position_m.allFinite());
+      EXPECT_TRUE(faulted[k].valid);  // a receiver that reports garbage as a fix
+    } else {
+      EXPECT_EQ(faulted[k].position_m, plain[k].position_m) << k;
+      EXPECT_DOUBLE_EQ(faulted[k].stamp_s, 0.2 * k) << k;
+    }
+  }
+}
+
 TEST(GpsSensorTest, GaussianCoreHasTheConfiguredSigma) {
   const auto fixes = run(coreOnly(), 40000);
   double s2x = 0.0, s2y = 0.0, mx = 0.0;

@@ -31,6 +31,36 @@ TEST(ScalarSensorFault, CalibrationErrorIsGainOnTheTruthPlusOffset) {
   EXPECT_DOUBLE_EQ(f.read(0.2, -1.0, 0.3), -1.1 + 0.05 + 0.3);
 }
 
+TEST(ScalarSensorFault, StaleWindowHoldsTheLastReadingAndItsTimeStamp) {
+  ScalarSensorFaultOptions o;
+  o.stale_start_s = 1.0;
+  o.stale_duration_s = 0.6;  // the samples at 1.0, 1.2 and 1.4 s
+  ScalarSensorFault f(o);
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.2 * k;
+    const double r = f.read(t, static_cast<double>(k), 0.0);
+    const bool stale = k >= 5 && k <= 7;
+    EXPECT_EQ(r, stale ? 4.0 : static_cast<double>(k)) << t;
+    EXPECT_DOUBLE_EQ(f.stamp_s(), stale ? 0.8 : t) << t;
+  }
+}
+
+TEST(ScalarSensorFault, NonFiniteWindowReadsNanOrInfinityWithAFreshStamp) {
+  ScalarSensorFaultOptions o;
+  o.nonfinite_start_s = 1.0;
+  o.nonfinite_duration_s = 0.4;
+  ScalarSensorFault f(o);
+  for (int k = 0; k <= 10; ++k) {
+    const double r = f.read(0.2 * k, 1.0, 0.0);
+    EXPECT_EQ(std::isnan(r), k == 5 || k == 6) << k;
+    EXPECT_DOUBLE_EQ(f.stamp_s(), 0.2 * k);
+  }
+  o.nonfinite_inf = true;
+  ScalarSensorFault g(o);
+  g.read(0.8, 1.0, 0.0);
+  EXPECT_TRUE(std::isinf(g.read(1.0, 1.0, 0.0)));
+}
+
 TEST(ScalarSensorFault, StuckWindowHoldsItsFirstReadingAndThenReleases) {
   ScalarSensorFaultOptions o;
   o.stuck_start_s = 1.0;
