@@ -28,12 +28,13 @@ double microseconds(std::chrono::steady_clock::time_point a,
 }  // namespace
 
 Simulator::Simulator(const SimulatorOptions& options, Plant& plant, Estimator& estimator,
-                     Controller& controller, Recorder& recorder)
+                     Controller& controller, Recorder& recorder, Supervisor* supervisor)
     : options_(options),
       plant_(plant),
       estimator_(estimator),
       controller_(controller),
       recorder_(recorder),
+      supervisor_(supervisor),
       ticks_per_actuation_(
           wholeTicks(options.actuation_period_s, options.physics_rate_hz, "actuation period")),
       ticks_per_sample_(
@@ -58,6 +59,27 @@ Simulator::CommandQueue::Entry Simulator::CommandQueue::pop() {
   head_ = (head_ + 1) % kCapacity;
   --count_;
   return e;
+}
+
+Command Simulator::actuated(const Command& in_force, double t_s) {
+  const ActuatorFault& f = options_.actuator_fault;
+  const bool in_window = f.mode != ActuatorFault::Mode::kNone && f.start_s >= 0.0 &&
+                         t_s >= f.start_s - 1e-9 && t_s < f.start_s + f.duration_s - 1e-9;
+  if (!in_window) {
+    frozen_valid_ = false;
+    return in_force;
+  }
+  Command c = in_force;
+  if (f.mode == ActuatorFault::Mode::kFreeze) {
+    if (!frozen_valid_) frozen_ = in_force;
+    frozen_valid_ = true;
+    c.u1_mps = frozen_.u1_mps;
+    c.u2_radps = frozen_.u2_radps;
+  } else {
+    c.u1_mps = std::clamp(c.u1_mps, -f.speed_max_mps, f.speed_max_mps);
+    c.u2_radps = std::clamp(c.u2_radps, -f.steer_rate_max_radps, f.steer_rate_max_radps);
+  }
+  return c;
 }
 
 double Simulator::run() {
@@ -105,6 +127,15 @@ void Simulator::issue(const Command& command) {
   requireSample("issue");
   SampleRecord& rec = current_;
   rec.command = command;
+  if (stop_ == SafeStopReason::kNone) {
+    if (controller_.health().safe_stop) {
+      stop_ = SafeStopReason::kQpFailures;
+    } else if (supervisor_ != nullptr) {
+      stop_ = supervisor_->check(rec.y, rec.estimate, rec.command, rec.t_s);
+    }
+  }
+  if (stop_ != SafeStopReason::kNone) rec.command = Command{0.0, 0.0, true};
+  rec.safe_stop = stop_;
   const auto t2 = Clock::now();
   // A command the caller brought had no feedback phase of the controller: 0 us.
   const auto feedback_end = fed_back_ ? feedback_end_ : estimation_end_;

@@ -2,7 +2,8 @@
 // The lockstep loop (docs/design.md, section 2): integer tick counters so no time drifts; the plant
 // ticks at the physics rate; on actuation ticks the latest command whose latency has elapsed
 // reaches the actuators; every sample period: sensors, estimation phase, feedback phase, then the
-// preparation phases, each timed on its own.
+// preparation phases, each timed on its own. A safe stop (the controller's, or a supervisor's
+// check) replaces every later command by the brake.
 //
 // The loop can be driven one sample at a time (the Python module's Simulation): start() takes the
 // first sample's measurement and estimate; feedback() runs the controller's feedback phase for the
@@ -25,12 +26,25 @@ enum class LatencyMode {
   kMeasured,  ///< at the first actuation tick after the measured feedback time (not bit-exact)
 };
 
+/// An actuator fault for fault campaigns: inside [start_s, start_s + duration_s) the actuators
+/// hold the command in force at the window's start (kFreeze) or clip it to the limits (kSaturate).
+/// The brake always acts.
+struct ActuatorFault {
+  enum class Mode { kNone, kFreeze, kSaturate };
+  Mode mode = Mode::kNone;
+  double start_s = -1.0;              ///< [s], negative = never
+  double duration_s = 0.0;            ///< [s]
+  double speed_max_mps = 0.5;         ///< |u1| at most, saturated [m/s]
+  double steer_rate_max_radps = 0.1;  ///< |u2| at most, saturated [rad/s]
+};
+
 struct SimulatorOptions {
   double physics_rate_hz = 1000.0;
   double actuation_period_s = 0.005;
   double sample_period_s = 0.2;
   double duration_s = 140.0;
   LatencyMode latency = LatencyMode::kNextTick;
+  ActuatorFault actuator_fault;
 };
 
 struct SimulatorError : std::runtime_error {
@@ -40,8 +54,10 @@ struct SimulatorError : std::runtime_error {
 class Simulator {
  public:
   /// Throws SimulatorError when the periods are not whole multiples of the physics tick.
+  /// @param supervisor the loop's health checks, or nullptr for none. Either way the controller's
+  ///        own safe stop (SolverHealth::safe_stop) is a stop of the loop, for good.
   Simulator(const SimulatorOptions& options, Plant& plant, Estimator& estimator,
-            Controller& controller, Recorder& recorder);
+            Controller& controller, Recorder& recorder, Supervisor* supervisor = nullptr);
 
   /// Runs the closed loop to the end: start(), then feedback() and issue() for every sample.
   /// Returns the wall time of the loop [s].
@@ -93,12 +109,15 @@ class Simulator {
   void beginSample();
   /// Actuation and physics ticks up to the next sample tick (then beginSample) or to the end.
   void advance();
+  /// The command the actuators realize at t_s under the actuator fault.
+  Command actuated(const Command& in_force, double t_s);
 
   SimulatorOptions options_;
   Plant& plant_;
   Estimator& estimator_;
   Controller& controller_;
   Recorder& recorder_;
+  Supervisor* supervisor_;
   long ticks_per_actuation_;
   long ticks_per_sample_;
   long total_ticks_;
@@ -113,6 +132,9 @@ class Simulator {
   // the sample period): it is queued, never overwritten, so every command takes effect in order.
   CommandQueue in_flight_;
   Command in_force_;  // what the actuators hold; zero until the first command arrives
+  Command frozen_;  // what a frozen actuator holds
+  bool frozen_valid_ = false;
+  SafeStopReason stop_ = SafeStopReason::kNone;  // latched: a safe stop is for good
 };
 
 }  // namespace ft

@@ -54,3 +54,10 @@ target_compile_definitions(outputs_doc_test PRIVATE FIELDTRACK_SOURCE_DIR="${PRO
 ft_add_test(replay_test SOURCES replay_test.cc batch_test_support.cc LIBS ft_experiments nlohmann_json::nlohmann_json)
 target_compile_definitions(replay_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
 add_dependencies(replay_test fieldtrack)
+ft_add_test(health_test SOURCES health_test.cc LIBS ft_experiments)
+ft_add_test(fault_profile_test SOURCES fault_profile_test.cc LIBS ft_experiments)
+# The fault campaign's CI slice: 50 faulted runs, about a minute on two cores.
+ft_add_test(fault_campaign_test SOURCES fault_campaign_test.cc batch_test_support.cc
+            LIBS nlohmann_json::nlohmann_json LABELS faults)
+target_compile_definitions(fault_campaign_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
+add_dependencies(fault_campaign_test fieldtrack)
