@@ -149,7 +149,7 @@ void BulletTractor::step(double dt_s) {
 }
 
 BulletTractor::Wrench BulletTractor::synchronize(double dt_s) {
-  const double axle_torque_nm = actuation_.advance(dt_s);
+  const double axle_torque_nm = actuation_.advance(dt_s, rearWheelSpeed_mps());
   const Eigen::Vector3d pivot_W = contacts(dt_s);
   for (int i = 0; i < 4; ++i) {
     load_n_[i] = contact_[i].load_n;

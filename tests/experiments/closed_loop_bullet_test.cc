@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -137,6 +138,42 @@ TEST(ClosedLoopBullet, OnMudTheMheNmpcBeatsPurePursuitAndStanleyAtTheirDefaultGa
         list(mhe).c_str(), baseline, list(b).c_str(), median(p.diff), p.a_better, kSeeds);
     EXPECT_GT(median(p.diff), 0.0) << baseline;
     EXPECT_GE(p.a_better, kMost) << baseline;
+  }
+}
+
+}  // namespace
+}  // namespace ft
+
+namespace ft {
+namespace {
+
+// At actuation periods of 0.1 and 0.2 s the tractor once never drove: its wheels spun at
+// -2.5 m/s while +2 m/s was commanded (the wheel-speed PID held for a whole period). At every
+// period from the paper's 5 ms to the 0.2 s sample period the realized wheel speed follows the
+// command and the tractor tracks the paper pattern.
+TEST(ClosedLoopBullet, ActuationPeriodsUpTo200msDriveTheTractorAsCommanded) {
+  for (const char* period : {"0.005", "0.02", "0.05", "0.1", "0.2"}) {
+    const Scenario sc =
+        scenario("paper", 1, {{"actuation.period_s", period}, {"duration_s", "60"}});
+    const RunResult r = runScenario(sc);
+    double commanded = 0.0, realized = 0.0, travelled = 0.0;
+    int n = 0;
+    const auto& s = r.recorder.samples();
+    for (std::size_t k = 1; k < s.size(); ++k) {
+      travelled += std::hypot(s[k].truth.x(Ix::x) - s[k - 1].truth.x(Ix::x),
+                              s[k].truth.x(Ix::y) - s[k - 1].truth.x(Ix::y));
+      if (s[k].t_s < 10.0) continue;
+      commanded += s[k].command.u1_mps;
+      realized += s[k].truth.u1_mps;
+      ++n;
+    }
+    ASSERT_GT(n, 0);
+    commanded /= n;
+    realized /= n;
+    EXPECT_NEAR(realized, commanded, 0.1) << "actuation.period_s " << period;
+    // 60 s at the reference's 1.5 m/s is 90 m; the tractor drives most of it.
+    EXPECT_GT(travelled, 80.0) << "actuation.period_s " << period;
+    EXPECT_LT(r.metrics.time_error_true.strips.mean, 0.5) << "actuation.period_s " << period;
   }
 }
 
