@@ -381,6 +381,14 @@ Reference Reference::fromCsv(const std::string& path, double speed_mps, double s
                          ", as in the header), found " + std::to_string(fields.size()));
     }
     const Eigen::Vector2d p(v[0], v[1]);
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (std::abs(v[k]) > kReferenceCoordinateLimit_m) {
+        fail(row.line, std::string("expected ") + (k == 0 ? "x" : "y") + " within +-" +
+                           formatNumber(kReferenceCoordinateLimit_m) +
+                           " m of the field's origin (a flat local frame), found " +
+                           formatNumber(v[k]) + " m");
+      }
+    }
     if (!xy.empty() && (p - xy.back()).norm() <= kDuplicatePoint_m) {
       fail(row.line, "point (" + formatNumber(p.x()) + ", " + formatNumber(p.y()) +
                          ") repeats the previous point (line " + std::to_string(lines.back()) +
@@ -390,6 +398,15 @@ Reference Reference::fromCsv(const std::string& path, double speed_mps, double s
       fail(row.line, "expected t to increase strictly, found " + formatNumber(v[2]) + " s after " +
                          formatNumber(t_raw.back()) + " s (line " + std::to_string(lines.back()) +
                          ")");
+    }
+    if (columns == 3 && !t_raw.empty()) {
+      const double speed = (p - xy.back()).norm() / (v[2] - t_raw.back());
+      if (!(speed <= kReferenceSpeedLimit_mps)) {
+        fail(row.line, "the time column implies " + formatNumber(speed) + " m/s from line " +
+                           std::to_string(lines.back()) + " to here, beyond the " +
+                           formatNumber(kReferenceSpeedLimit_mps) +
+                           " m/s a reference may ask of the tractor");
+      }
     }
     xy.push_back(p);
     if (columns == 3) t_raw.push_back(v[2]);
@@ -436,6 +453,26 @@ Reference Reference::fromCsv(const std::string& path, double speed_mps, double s
                                                                                : Segment::kHeadland;
   }
   return Reference(std::move(pts));
+}
+
+std::optional<TightStretch> Reference::firstStretchTighterThan(double radius_m) const {
+  const auto tight = [&](const ReferencePoint& p) {
+    return std::abs(p.curvature_1pm) * radius_m > 1.0;
+  };
+  const auto first = std::find_if(points_.begin(), points_.end(), tight);
+  if (first == points_.end()) return std::nullopt;
+  const auto end = std::find_if_not(first, points_.end(), tight);
+  const auto tightest =
+      std::max_element(first, end, [](const ReferencePoint& a, const ReferencePoint& b) {
+        return std::abs(a.curvature_1pm) < std::abs(b.curvature_1pm);
+      });
+  TightStretch t;
+  t.s_begin_m = first->s_m;
+  t.s_end_m = (end - 1)->s_m;
+  t.x_m = tightest->x_m;
+  t.y_m = tightest->y_m;
+  t.radius_m = 1.0 / std::abs(tightest->curvature_1pm);
+  return t;
 }
 
 ReferencePoint Reference::interpolate(std::size_t i, double w) const {

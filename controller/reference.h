@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -54,6 +55,13 @@ struct HeadlandTurn {
   double length_m = 0.0;
 };
 
+/// Largest |x| or |y| of a CSV reference point [m]: a field's coordinates live in a flat local
+/// frame, and 100 km from its origin the Earth's surface has dropped 0.8 km below that plane.
+inline constexpr double kReferenceCoordinateLimit_m = 1e5;
+/// Largest speed a CSV reference's time column may imply between two points [m/s]: the bound of
+/// reference.speed_mps, beyond which the reference is not a field task for this tractor.
+inline constexpr double kReferenceSpeedLimit_mps = 10.0;
+
 /// A reference that cannot be built: bad options, or a CSV file that is missing or malformed (the
 /// message names the file and line).
 struct ReferenceError : std::runtime_error {
@@ -69,6 +77,13 @@ struct Projection {
   double lateral_m = 0.0;
   double distance_m = 0.0;  ///< |query - nearest point| [m]
   ReferencePoint point;     ///< the reference interpolated at s_m
+};
+
+/// A stretch of a reference that turns tighter than some radius.
+struct TightStretch {
+  double s_begin_m = 0.0, s_end_m = 0.0;  ///< arc lengths of its first and last point [m]
+  double x_m = 0.0, y_m = 0.0;            ///< position of its tightest point [m]
+  double radius_m = 0.0;                  ///< the tightest curvature radius in it [m]
 };
 
 /// A reference trajectory: an immutable polyline with timing. Between points every field is
@@ -119,8 +134,10 @@ class Reference {
   /// @param speed_mps          constant speed for x,y files [m/s], > 0
   /// @param strip_min_radius_m radius above which a point is strip [m], > 0
   /// @throws ReferenceError naming the file and line: missing file, no header, a field that is not
-  ///         a finite number, a row with a column count other than the header's, fewer than 2
-  ///         points, t not strictly increasing, two consecutive points at the same position.
+  ///         a finite number, a coordinate beyond kReferenceCoordinateLimit_m, a row with a column
+  ///         count other than the header's, fewer than 2 points, t not strictly increasing, a
+  ///         speed implied by t beyond kReferenceSpeedLimit_mps, two consecutive points at the
+  ///         same position.
   static Reference fromCsv(const std::string& path, double speed_mps,
                            double strip_min_radius_m = 15.0);
 
@@ -144,6 +161,10 @@ class Reference {
   /// itself resolves to the branch near the current progress. A non-finite s_hint_m searches the
   /// whole path. Allocation-free, O(log n + points in the window).
   Projection project(const Eigen::Vector2d& p_W, double s_hint_m, double window_m) const;
+
+  /// The first stretch of consecutive points whose curvature radius 1/|curvature_1pm| is below
+  /// radius_m [m] (e.g. the tractor's tightest turn), or nothing when there is none.
+  std::optional<TightStretch> firstStretchTighterThan(double radius_m) const;
 
   /// All points, in order of arc length (at least 2).
   const std::vector<ReferencePoint>& points() const { return points_; }

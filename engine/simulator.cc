@@ -71,6 +71,10 @@ Simulator::Simulator(const SimulatorOptions& options, Plant& plant, Estimator& e
       ticks_per_sample_(
           wholeTicks(options.sample_period_s, options.physics_rate_hz, "sample period")),
       total_ticks_(std::lround(options.duration_s * options.physics_rate_hz)) {
+  if (!(options.duration_s >= 0.0 && options.duration_s <= kMaxRunDuration_s)) {
+    throw SimulatorError("the duration (" + std::to_string(options.duration_s) +
+                         " s) must lie in [0, " + std::to_string(kMaxRunDuration_s) + "] s");
+  }
   if (ticks_per_sample_ % ticks_per_actuation_ != 0) {
     throw SimulatorError("the sample period must be a whole number of actuation periods");
   }

@@ -16,6 +16,10 @@ enum class LatencyMode {
   kMeasured,  ///< at the first actuation tick after the measured feedback time (not bit-exact)
 };
 
+/// Longest simulated time of one run [s]: an hour of field work is 5 km of strips at the paper's
+/// 1.5 m/s, and the recorder keeps every sample in memory, so memory grows with the duration.
+inline constexpr double kMaxRunDuration_s = 3600.0;
+
 struct SimulatorOptions {
   double physics_rate_hz = 1000.0;
   double actuation_period_s = 0.005;
@@ -30,7 +34,8 @@ struct SimulatorError : std::runtime_error {
 
 class Simulator {
  public:
-  /// Throws SimulatorError when the periods are not whole multiples of the physics tick.
+  /// Throws SimulatorError when the periods are not whole multiples of the physics tick, or the
+  /// duration is not in [0, kMaxRunDuration_s].
   Simulator(const SimulatorOptions& options, Plant& plant, Estimator& estimator,
             Controller& controller, Recorder& recorder);
 

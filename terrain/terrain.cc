@@ -21,6 +21,8 @@ void require(bool ok, const char* option, const std::string& expected, double fo
 void validate(const TerrainOptions& o) {
   require(o.size_x_m > 0.0, "size_x_m", "> 0", o.size_x_m);
   require(o.size_y_m > 0.0, "size_y_m", "> 0", o.size_y_m);
+  require(o.size_x_m * o.size_y_m <= kMaxFieldArea_m2, "size_x_m * size_y_m",
+          "<= " + std::to_string(kMaxFieldArea_m2) + " m^2", o.size_x_m * o.size_y_m);
   require(o.cell_m > 0.0 && o.cell_m <= 1.0, "cell_m", "in (0, 1]", o.cell_m);
   require(o.size_x_m >= 2.0 * o.cell_m, "size_x_m", ">= 2 cell_m", o.size_x_m);
   require(o.size_y_m >= 2.0 * o.cell_m, "size_y_m", ">= 2 cell_m", o.size_y_m);

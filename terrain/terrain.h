@@ -17,6 +17,11 @@
 
 namespace ft {
 
+/// Largest field a terrain covers [m^2] (25 ha, e.g. 500 m x 500 m): the height grid's 0.1 m
+/// cells and their collision shape take about 750 MB per km^2, so the cap keeps a field under
+/// about 200 MB.
+inline constexpr double kMaxFieldArea_m2 = 2.5e5;
+
 /// Options of the field. Defaults cover the paper pattern (x -6..37 m, y -7..52 m) with margins.
 struct TerrainOptions {
   std::uint64_t seed = 1;         ///< terrain seed (bumps and patches) [-]
@@ -56,7 +61,8 @@ struct TerrainSample {
   }
 };
 
-/// Throws std::invalid_argument naming the option when the options are out of range.
+/// Throws std::invalid_argument naming the option when the options are out of range (the area
+/// size_x_m size_y_m above kMaxFieldArea_m2 included).
 void validate(const TerrainOptions& o);
 
 /// The generated field. Immutable after construction; the query is const and allocation-free.

@@ -1,6 +1,7 @@
 #include "vehicle/plant_registry.h"
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -146,6 +147,15 @@ TerrainOptions terrainOptionsFrom(const ScenarioReader& sc, const Eigen::Vector2
   o.centre_y_m = 0.5 * (lo.y() + hi.y());
   o.size_x_m = hi.x() - lo.x() + 2 * margin;
   o.size_y_m = hi.y() - lo.y() + 2 * margin;
+  if (!(o.size_x_m * o.size_y_m <= kMaxFieldArea_m2)) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "the field around the reference is %.0f m x %.0f m = %.1f ha, beyond the "
+                  "terrain's cap of %.0f ha (its 0.1 m height cells take about 750 MB per km^2); "
+                  "use a shorter or narrower reference",
+                  o.size_x_m, o.size_y_m, o.size_x_m * o.size_y_m / 1e4, kMaxFieldArea_m2 / 1e4);
+    throw ScenarioError("scenario", "reference", text);
+  }
   o.bump_rms_m = sc.getDouble("terrain.bump_rms_m");
   o.wavelength_min_m = sc.getDouble("terrain.wavelength_min_m");
   o.wavelength_max_m = sc.getDouble("terrain.wavelength_max_m");

@@ -233,6 +233,45 @@ TEST(ReferenceCsv, ErrorsNameTheFileAndLine) {
 // ----------------------------------------------------------------------------------------------
 // The paper pattern with its pinned defaults.
 
+// A point at 1e308 m once made the field infinite and the terrain index a NaN (SIGSEGV).
+TEST(ReferenceCsv, AbsurdCoordinatesAreRejectedWithTheLine) {
+  const std::string far = writeFile("far.csv", "x,y\n0,0\n1e308,0\n-1e308,0\n");
+  expectReferenceError([&] { Reference::fromCsv(far, 1.5); },
+                       far + ":3: expected x within +-100000 m of the field's origin");
+  const std::string far_y = writeFile("far_y.csv", "x,y\n0,0\n1,200000\n");
+  expectReferenceError([&] { Reference::fromCsv(far_y, 1.5); }, far_y + ":3: expected y within");
+  const std::string edge = writeFile("edge.csv", "x,y\n0,0\n100000,0\n");
+  EXPECT_EQ(Reference::fromCsv(edge, 1.5).length_m(), 1e5);
+}
+
+TEST(ReferenceCsv, ATimeColumnImplyingAnImpossibleSpeedIsRejectedWithTheLine) {
+  // 1 km in 10 ms: 1e5 m/s.
+  const std::string fast = writeFile("fast.csv", "x,y,t\n0,0,0\n1,0,1\n1001,0,1.01\n");
+  expectReferenceError([&] { Reference::fromCsv(fast, 1.5); },
+                       fast + ":4: the time column implies 1");
+  expectReferenceError([&] { Reference::fromCsv(fast, 1.5); },
+                       "m/s from line 3 to here, beyond the 10 m/s");
+  const std::string ten = writeFile("ten.csv", "x,y,t\n0,0,0\n10,0,1\n");
+  EXPECT_DOUBLE_EQ(Reference::fromCsv(ten, 1.5).points().back().speed_mps, 10.0);
+}
+
+TEST(ReferenceCsv, TheFirstStretchTighterThanARadiusIsFound) {
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i <= 40; ++i) pts.emplace_back(0.25 * i, 0.0);  // 10 m straight
+  for (int i = 1; i <= 60; ++i) {                                 // then a 2 m left U-turn
+    const double a = -M_PI / 2 + M_PI * i / 60.0;
+    pts.emplace_back(10.0 + 2.0 * std::cos(a), 2.0 + 2.0 * std::sin(a));
+  }
+  const Reference ref = Reference::fromCsv(writeFile("uturn.csv", csvOf(pts)), 1.5);
+  EXPECT_FALSE(ref.firstStretchTighterThan(1.5).has_value());
+  const auto t = ref.firstStretchTighterThan(3.0);
+  ASSERT_TRUE(t.has_value());
+  EXPECT_NEAR(t->radius_m, 2.0, 0.1);
+  EXPECT_GT(t->s_begin_m, 9.0);
+  EXPECT_LT(t->s_begin_m, 11.0);
+  EXPECT_GT(t->s_end_m, 10.0 + M_PI * 2.0 - 1.5);
+}
+
 class PaperPattern : public ::testing::Test {
  protected:
   const PaperPatternOptions o;
