@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "controller/reference_registry.h"
+#include "engine/file_io.h"
 #include "experiments/components.h"
 #include "experiments/run.h"
 #include "experiments/scenario.h"
@@ -52,10 +53,17 @@ VideoStats writeRunVideo(const std::string& run_dir, VideoOptions options) {
   options.tractor.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
   options.tractor.antenna_height_m = sc.getDouble("sensors.gps.antenna_height_m");
   // FFmpeg picks the container from the extension, so the temporary name ends in .mp4 too.
-  const fs::path tmp = dir / "video.tmp.mp4", out = dir / "video.mp4";
-  const VideoStats stats = writeVideo(terrain, track, options, tmp.string());
-  fs::rename(tmp, out);
-  return stats;
+  const fs::path out = dir / "video.mp4";
+  const fs::path tmp = temporaryPath(out.string(), ".mp4");
+  try {
+    const VideoStats stats = writeVideo(terrain, track, options, tmp.string());
+    fs::rename(tmp, out);
+    return stats;
+  } catch (...) {
+    std::error_code ignored;  // the error in flight says what went wrong
+    fs::remove(tmp, ignored);
+    throw;
+  }
 }
 
 }  // namespace ft

@@ -69,6 +69,40 @@ std::vector<double> CsvTable::numbers(const std::string& column) const {
   return out;
 }
 
+std::vector<double> CsvTable::boundedNumbers(const std::string& column, double limit) const {
+  const std::vector<double> out = numbers(column);
+  const std::size_t c = indexOf(column);
+  for (std::size_t r = 0; r < out.size(); ++r) {
+    if (!(std::abs(out[r]) <= limit)) {
+      char bound[32];
+      std::snprintf(bound, sizeof bound, "%g", limit);
+      throw CsvError(lines_.where(lines_.rows[r].line, c + 1) + "expected a finite number within " +
+                     "+-" + bound + " in column '" + column + "', found '" +
+                     lines_.rows[r].fields[c] + "'");
+    }
+  }
+  return out;
+}
+
+std::vector<double> CsvTable::increasingNumbers(const std::string& column) const {
+  const std::vector<double> out = numbers(column);
+  const std::size_t c = indexOf(column);
+  for (std::size_t r = 0; r < out.size(); ++r) {
+    const CsvRecord& row = lines_.rows[r];
+    if (!std::isfinite(out[r])) {
+      throw CsvError(lines_.where(row.line, c + 1) + "expected a finite number in column '" +
+                     column + "', found '" + row.fields[c] + "'");
+    }
+    if (r > 0 && !(out[r] > out[r - 1])) {
+      throw CsvError(lines_.where(row.line, c + 1) + "expected '" + column +
+                     "' to increase from row to row, found " + row.fields[c] + " after " +
+                     lines_.rows[r - 1].fields[c] + " (line " +
+                     std::to_string(lines_.rows[r - 1].line) + ")");
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> CsvTable::strings(const std::string& column) const {
   const std::size_t c = indexOf(column);
   std::vector<std::string> out;

@@ -23,10 +23,19 @@ class CsvTable {
 
   const std::vector<std::string>& header() const { return lines_.header.fields; }
   std::size_t rows() const { return lines_.rows.size(); }
+  /// The file's name, as errors give it.
+  const std::string& source() const { return lines_.source; }
   bool has(const std::string& column) const;
 
   /// The column as numbers. Throws CsvError for a missing column or a field that is not a number.
   std::vector<double> numbers(const std::string& column) const;
+  /// The column as numbers, each finite and within [-limit, limit]. Throws CsvError as numbers()
+  /// and, naming the line and column, for a NaN, an infinity or a magnitude beyond `limit`.
+  std::vector<double> boundedNumbers(const std::string& column, double limit) const;
+  /// The column as finite numbers that increase strictly from row to row (a time column). Throws
+  /// CsvError as numbers() and, naming the line and column, for a value that is not finite or
+  /// does not exceed the one before it.
+  std::vector<double> increasingNumbers(const std::string& column) const;
   /// The column as text. Throws CsvError for a missing column.
   std::vector<std::string> strings(const std::string& column) const;
 

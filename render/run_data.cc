@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/file_io.h"
+#include "render/run_track.h"
 
 namespace ft {
 namespace {
@@ -32,6 +33,24 @@ double numberAt(const Json& j, const std::vector<std::string>& path, double fall
   return node->get<double>();
 }
 
+/// What a figure would otherwise draw as silent nonsense: a record cut short at a line end (fewer
+/// rows than summary.json counts), times that stand still or run back, positions that are not
+/// finite or lie beyond any field.
+void checkSamples(const CsvTable& samples, const Json& summary, const std::string& summary_path) {
+  samples.increasingNumbers("t_s");
+  for (const char* c : {"ref_x_m", "ref_y_m", "true_x_m", "true_y_m", "est_x_m", "est_y_m"}) {
+    if (samples.has(c)) samples.boundedNumbers(c, kRecordCoordinateLimit_m);
+  }
+  if (summary.contains("samples") && summary["samples"].is_number_integer()) {
+    const auto expected = summary["samples"].get<long long>();
+    if (expected != static_cast<long long>(samples.rows())) {
+      throw std::runtime_error(samples.source() + ": expected " + std::to_string(expected) +
+                               " samples as " + summary_path + " records, found " +
+                               std::to_string(samples.rows()) + " (a cut or altered file)");
+    }
+  }
+}
+
 std::string stringAt(const Json& j, const std::string& key) {
   return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
 }
@@ -52,6 +71,7 @@ RunData loadRunData(const std::string& run_dir) {
   RunData r;
   r.dir = run_dir;
   r.samples = CsvTable::read((dir / "samples.csv").string());
+  checkSamples(r.samples, j, summary_path);
   if (fs::exists(dir / "timing.csv")) r.timing = CsvTable::read((dir / "timing.csv").string());
 
   constexpr double kDegToRad = M_PI / 180.0;

@@ -28,9 +28,10 @@ double slope(const std::vector<double>& t, std::size_t i, Get y) {
 
 RunTrack RunTrack::fromSamples(const CsvTable& s) {
   RunTrack r;
-  r.t_s = s.numbers("t_s");
+  r.t_s = s.increasingNumbers("t_s");
   auto points = [&](const char* x, const char* y) {
-    const std::vector<double> xs = s.numbers(x), ys = s.numbers(y);
+    const std::vector<double> xs = s.boundedNumbers(x, kRecordCoordinateLimit_m),
+                              ys = s.boundedNumbers(y, kRecordCoordinateLimit_m);
     std::vector<Eigen::Vector2d> p(xs.size());
     for (std::size_t i = 0; i < xs.size(); ++i) p[i] = Eigen::Vector2d(xs[i], ys[i]);
     return p;
@@ -40,8 +41,8 @@ RunTrack RunTrack::fromSamples(const CsvTable& s) {
   r.p_W_ref = points("ref_x_m", "ref_y_m");
   r.p_W_gps = points("meas_gps_x_m", "meas_gps_y_m");
   for (double v : s.numbers("gps_valid")) r.gps_valid.push_back(v != 0.0 ? 1 : 0);
-  r.heading_rad = s.numbers("true_heading_rad");
-  r.steer_rad = s.numbers("true_delta_rad");
+  r.heading_rad = s.boundedNumbers("true_heading_rad", kRecordCoordinateLimit_m);
+  r.steer_rad = s.boundedNumbers("true_delta_rad", kRecordCoordinateLimit_m);
   r.kappa_hat = s.numbers("est_kappa");
   r.mu_hat = s.numbers("est_mu");
   r.error_true_m = s.numbers("time_error_true_m");

@@ -18,6 +18,11 @@
 
 namespace ft {
 
+/// Largest |coordinate| of a position in a recorded run [m]: a reference lies within 100 km of
+/// its origin (controller/reference.h) and a run lasts at most an hour, so anything beyond 1000 km
+/// is not a record of this program (a NaN, an infinity or a corrupted number).
+inline constexpr double kRecordCoordinateLimit_m = 1e6;
+
 /// The interpolated state at one time.
 struct TrackState {
   Eigen::Vector2d p_W_true = Eigen::Vector2d::Zero();  ///< rear-axle centre [m]
@@ -40,8 +45,9 @@ struct RunTrack {
 
   /// Reads samples.csv's columns t_s, true_x_m, true_y_m, true_heading_rad, true_delta_rad,
   /// est_x_m, est_y_m, est_kappa, est_mu, ref_x_m, ref_y_m, meas_gps_x_m, meas_gps_y_m, gps_valid,
-  /// time_error_true_m, time_error_est_m. Throws CsvError for a missing column, and
-  /// std::runtime_error for fewer than two samples or times that do not increase.
+  /// time_error_true_m, time_error_est_m. Throws CsvError naming the line and column for a missing
+  /// column, a time that is not finite or does not increase, or a position or angle that is not
+  /// finite or lies beyond kRecordCoordinateLimit_m; std::runtime_error for fewer than two samples.
   static RunTrack fromSamples(const CsvTable& samples);
   /// Fills travel_m and unwraps heading_rad, then checks the sizes and times as fromSamples does.
   void finish();
