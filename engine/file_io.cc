@@ -8,20 +8,13 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 namespace ft {
 namespace {
 
 /// Tells apart the temporary files of one process's writes to the same path.
 std::atomic<unsigned long> temporary_counter{0};
-
-std::string temporaryName(const std::string& path) {
-  char host[256] = "host";
-  gethostname(host, sizeof host - 1);
-  host[sizeof host - 1] = '\0';
-  return path + ".tmp." + host + "." + std::to_string(static_cast<long>(getpid())) + "." +
-         std::to_string(temporary_counter.fetch_add(1));
-}
 
 [[noreturn]] void failWrite(const std::string& path, const std::string& tmp, const char* step,
                             int error) {
@@ -30,10 +23,9 @@ std::string temporaryName(const std::string& path) {
                            std::strerror(error));
 }
 
-}  // namespace
-
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = temporaryName(path);
+/// Writes `text` whole into a new temporary file beside `path`; returns its name.
+std::string writeTemporary(const std::string& path, const std::string& text) {
+  const std::string tmp = temporaryPath(path);
   const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) {
     const int error = errno;
@@ -55,7 +47,50 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
   }
   // Some file systems (NFS) report a full disk only when the file is closed.
   if (close(fd) != 0) failWrite(path, tmp, "closing", errno);
+  return tmp;
+}
+
+}  // namespace
+
+std::string temporaryPath(const std::string& path, const std::string& suffix) {
+  char host[256] = "host";
+  gethostname(host, sizeof host - 1);
+  host[sizeof host - 1] = '\0';
+  return path + ".tmp." + host + "." + std::to_string(static_cast<long>(getpid())) + "." +
+         std::to_string(temporary_counter.fetch_add(1)) + suffix;
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = writeTemporary(path, text);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) failWrite(path, tmp, "renaming", errno);
+}
+
+PendingFile::PendingFile(std::string path, const std::string& text)
+    : path_(std::move(path)), tmp_(writeTemporary(path_, text)) {}
+
+PendingFile::~PendingFile() {
+  if (!tmp_.empty()) unlink(tmp_.c_str());
+}
+
+void PendingFile::commit() {
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string tmp = tmp_;
+    tmp_.clear();
+    failWrite(path_, tmp, "renaming", errno);
+  }
+  tmp_.clear();
+}
+
+bool writeFileIfAbsent(const std::string& path, const std::string& text) {
+  const std::string tmp = writeTemporary(path, text);
+  if (::link(tmp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    if (error != EEXIST) failWrite(path, tmp, "linking", error);
+    unlink(tmp.c_str());
+    return false;
+  }
+  unlink(tmp.c_str());
+  return true;
 }
 
 std::string readFileText(const std::string& path) {

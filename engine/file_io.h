@@ -17,6 +17,34 @@ namespace ft {
 ///         fails; the temporary file is removed then and `path` is left as it was.
 void writeFileAtomically(const std::string& path, const std::string& text);
 
+/// A file written in full under a temporary name beside its path, put in place by commit(): a set
+/// of files is written first and renamed only once all of them are on disk, so a full disk leaves
+/// every previous file as it was. An uncommitted file's temporary is removed on destruction.
+class PendingFile {
+ public:
+  /// Writes the temporary file. @throws std::runtime_error as writeFileAtomically.
+  PendingFile(std::string path, const std::string& text);
+  ~PendingFile();
+  PendingFile(const PendingFile&) = delete;
+  PendingFile& operator=(const PendingFile&) = delete;
+  /// Renames the temporary file over the path. @throws std::runtime_error naming both.
+  void commit();
+
+ private:
+  std::string path_, tmp_;
+};
+
+/// Writes `text` to `path` only where no file of that name exists, in one step (the temporary file
+/// is linked to `path`, which fails where one exists), so that of writers racing to create it
+/// exactly one succeeds and every reader sees a whole file. Returns false, writing nothing, where
+/// `path` exists. @throws std::runtime_error as writeFileAtomically.
+bool writeFileIfAbsent(const std::string& path, const std::string& text);
+
+/// A name for a temporary file beside `path` that no other writer uses:
+/// `path.tmp.HOST.PID.N` + `suffix` (a suffix keeps an extension that a writer such as FFmpeg
+/// reads, e.g. ".mp4").
+std::string temporaryPath(const std::string& path, const std::string& suffix = "");
+
 /// The whole content of the file at `path`.
 /// @throws std::runtime_error "PATH: cannot open the file: REASON" or "PATH: cannot read the
 ///         file: REASON", the reason the system's (e.g. "No such file or directory").

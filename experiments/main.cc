@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "experiments/batch.h"
+#include "experiments/batch_plan.h"
 #include "experiments/bench.h"
 #include "experiments/plugin.h"
 #include "experiments/report.h"
@@ -24,7 +25,9 @@ struct ScenarioArgs {
   std::string file;
   std::string preset;
   std::vector<std::string> sets;
-  long long seed = 0;
+  /// As text: the seed key's own parser reads it, so that a seed out of range is an error rather
+  /// than a value clamped on the way in.
+  std::string seed;
   CLI::Option* seed_option = nullptr;  ///< given on the command line?
 };
 
@@ -82,7 +85,7 @@ ft::Scenario resolveScenario(const ScenarioArgs& a) {
   for (const std::string& s : a.sets) sc.set(s);
   // Through the registry, so a seed out of range gets the same error as --set seed=N.
   if (a.seed_option != nullptr && a.seed_option->count() > 0) {
-    sc.set("seed", std::to_string(a.seed), "--seed");
+    sc.set("seed", a.seed, "--seed");
   }
   return sc;
 }
@@ -107,6 +110,7 @@ void add(CLI::App& root, RunCommand& c) {
 
 int execute(const RunCommand& c) {
   const ft::Scenario sc = resolveScenario(c.scenario);
+  ft::checkRunDirectoryWritable(c.out_dir, "--out");
   const ft::RunResult r = ft::runScenario(sc);
   ft::writeRunDirectory(c.out_dir, sc, r);
   if (c.figures) ft::writeRunFigures(c.out_dir);
@@ -193,8 +197,10 @@ void add(CLI::App& root, BatchCommand& c) {
   addScenarioOptions(c.app, c.scenario);
   c.app
       ->add_option("--runs", c.options.runs,
-                   "number of seeds; every alternative of --vary runs on every seed")
-      ->check(CLI::Range(1, 10000000));
+                   "number of seeds; every alternative of --vary runs on every seed (seeds x "
+                   "alternatives at most " +
+                       std::to_string(ft::kMaxBatchRuns) + ")")
+      ->check(CLI::Range(1, ft::kMaxBatchRuns));
   c.app->add_option("--jobs", c.options.jobs, "runs at a time (default: the available cores)")
       ->check(CLI::Range(1, 4096));
   c.app
@@ -227,6 +233,7 @@ int execute(BatchCommand& c) {
     std::cerr << "fieldtrack batch: --runs N and --out DIR are required (or --merge DIR)\n";
     return 2;
   }
+  ft::checkRunDirectoryWritable(c.options.out_dir, "--out");
   // Every run loads the plug-ins this process loaded.
   for (const ft::LoadedPlugin& p : ft::loadedPlugins()) c.options.plugins.push_back(p.path);
   return ft::runBatch(resolveScenario(c.scenario), c.options);

@@ -1,7 +1,11 @@
 #include "experiments/run_directory.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "engine/file_io.h"
@@ -220,18 +224,43 @@ Json summaryJson(const Scenario& sc, const RunResult& r) {
   return j;
 }
 
+void checkRunDirectoryWritable(const std::string& dir, const std::string& option) {
+  if (dir.empty()) throw ScenarioError(option, "", "expected a directory, found ''");
+  fs::path p = fs::absolute(fs::path(dir));
+  std::error_code ec;
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
+    throw ScenarioError(option, "", dir + " exists and is not a directory");
+  }
+  while (!fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
+  if (!fs::is_directory(p, ec)) {
+    throw ScenarioError(option, "",
+                        "cannot create " + dir + ": " + p.string() + " is not a directory");
+  }
+  if (::access(p.c_str(), W_OK | X_OK) != 0) {
+    throw ScenarioError(option, "",
+                        "cannot write " + dir + ": " + p.string() + ": " + std::strerror(errno));
+  }
+}
+
 void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResult& r) {
   const fs::path d(dir);
   fs::create_directories(d);
-  fs::remove(d / "summary.json");
-  writeFileAtomically((d / "samples.csv").string(), samplesCsv(r));
-  writeFileAtomically((d / "timing.csv").string(), timingCsv(r));
   std::string header = versionString() + "\nterrain generator " + Terrain::generatorVersion();
   for (const LoadedPlugin& p : loadedPlugins()) {
     header += "\nplug-in " + p.path + " (replay with --plugin " + p.path + ")";
   }
-  writeFileAtomically((d / "scenario.yaml").string(), sc.toYaml(header));
-  writeFileAtomically((d / "summary.json").string(), summaryJson(sc, r).dump(2) + "\n");
+  // Every file is on disk before any is replaced: a full disk leaves the previous run as it was.
+  PendingFile samples((d / "samples.csv").string(), samplesCsv(r));
+  PendingFile timing((d / "timing.csv").string(), timingCsv(r));
+  PendingFile scenario((d / "scenario.yaml").string(), sc.toYaml(header));
+  PendingFile summary((d / "summary.json").string(), summaryJson(sc, r).dump(2) + "\n");
+  fs::remove(d / "summary.json");
+  fs::remove_all(d / "figures");
+  fs::remove(d / "video.mp4");
+  samples.commit();
+  timing.commit();
+  scenario.commit();
+  summary.commit();
 }
 
 }  // namespace ft

@@ -40,8 +40,15 @@ std::string samplesCsv(const RunResult& r);
 /// `<controller>_preparation`), for components with phases.
 nlohmann::ordered_json summaryJson(const Scenario& sc, const RunResult& r);
 
+/// Checks, writing nothing, that a run directory can be written at `dir`: `dir` is a writable
+/// directory, or does not exist and its nearest existing ancestor is one. Called before a
+/// simulation, so that a bad --out costs nothing.
+/// @throws ScenarioError naming `option` (e.g. "--out") and what is wrong.
+void checkRunDirectoryWritable(const std::string& dir, const std::string& option);
+
 /// Writes the run directory. summary.json is written last, by rename, so its presence marks a
-/// complete run.
+/// complete run. What an earlier run left there and this one replaces is removed first: its
+/// summary.json, figures/ and video.mp4 (stdout.txt and stderr.txt, a batch's, stay).
 void writeRunDirectory(const std::string& dir, const Scenario& sc, const RunResult& r);
 
 }  // namespace ft

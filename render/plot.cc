@@ -9,6 +9,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "engine/file_io.h"
+
 namespace ft::plot {
 namespace {
 
@@ -689,6 +691,13 @@ void check(cairo_status_t status, const std::string& path) {
   }
 }
 
+// Cairo's stream sink: every file is drawn into memory and then written whole, atomically
+// (engine/file_io.h), so a full disk leaves the previous file and says so.
+cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
 // Draws the figure onto a vector surface, finishes it and checks every step.
 void drawVector(const Figure& f, cairo_surface_t* surface, const std::string& path) {
   check(cairo_surface_status(surface), path);
@@ -716,26 +725,34 @@ void Figure::writePng(const std::string& path, double dpi) const {
   draw(cr);
   const cairo_status_t drawn = cairo_status(cr);
   cairo_destroy(cr);
+  std::string bytes;
   const cairo_status_t written =
-      drawn == CAIRO_STATUS_SUCCESS ? cairo_surface_write_to_png(surface, path.c_str()) : drawn;
+      drawn == CAIRO_STATUS_SUCCESS
+          ? cairo_surface_write_to_png_stream(surface, appendToString, &bytes)
+          : drawn;
   cairo_surface_destroy(surface);
   check(written, path);
+  writeFileAtomically(path, bytes);
 }
 
 void Figure::writeSvg(const std::string& path) const {
-  cairo_surface_t* s =
-      cairo_svg_surface_create(path.c_str(), mmToPt(width_mm_), mmToPt(height_mm_));
+  std::string bytes;
+  cairo_surface_t* s = cairo_svg_surface_create_for_stream(appendToString, &bytes,
+                                                           mmToPt(width_mm_), mmToPt(height_mm_));
   drawVector(*this, s, path);
+  writeFileAtomically(path, bytes);
 }
 
 void Figure::writePdf(const std::string& path, const std::string& title) const {
-  cairo_surface_t* s =
-      cairo_pdf_surface_create(path.c_str(), mmToPt(width_mm_), mmToPt(height_mm_));
+  std::string bytes;
+  cairo_surface_t* s = cairo_pdf_surface_create_for_stream(appendToString, &bytes,
+                                                           mmToPt(width_mm_), mmToPt(height_mm_));
   if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
     cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, "fieldtrack");
     if (!title.empty()) cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_TITLE, title.c_str());
   }
   drawVector(*this, s, path);
+  writeFileAtomically(path, bytes);
 }
 
 void Figure::save(const std::string& path_without_extension, double dpi,

@@ -6,6 +6,7 @@
 #include <sys/resource.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +52,21 @@ std::string errorOf(F f) {
   return "";
 }
 
+/// errorOf(f) under a 1000-byte file-size limit: write() then fails exactly as on a full disk.
+template <class F>
+std::string errorUnderFileSizeLimit(F f) {
+  rlimit saved{};
+  if (getrlimit(RLIMIT_FSIZE, &saved) != 0) ADD_FAILURE() << "getrlimit";
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit small = saved;
+  small.rlim_cur = 1000;
+  if (setrlimit(RLIMIT_FSIZE, &small) != 0) ADD_FAILURE() << "setrlimit";
+  const std::string e = errorOf(f);
+  setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, old_handler);
+  return e;
+}
+
 TEST(WriteFileAtomically, ReplacesTheFileAndLeavesNoTemporary) {
   const fs::path dir = freshDir("replace");
   const std::string path = (dir / "summary.json").string();
@@ -81,19 +97,70 @@ TEST(WriteFileAtomically, AFailedWriteNamesTheFileAndTheReasonAndKeepsTheOldFile
   const fs::path dir = freshDir("full");
   const std::string path = (dir / "samples.csv").string();
   writeFileAtomically(path, "old\n");
-  rlimit saved{};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
-  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
-  rlimit small = saved;
-  small.rlim_cur = 1000;
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
-  const std::string e = errorOf([&] { writeFileAtomically(path, std::string(5000, 'x')); });
-  setrlimit(RLIMIT_FSIZE, &saved);
-  std::signal(SIGXFSZ, old_handler);
+  const std::string e =
+      errorUnderFileSizeLimit([&] { writeFileAtomically(path, std::string(5000, 'x')); });
   EXPECT_NE(e.find("cannot write " + path), std::string::npos) << e;
   EXPECT_NE(e.find(std::strerror(EFBIG)), std::string::npos) << e;
   EXPECT_EQ(contentsOf(path), "old\n");
   EXPECT_EQ(entriesIn(dir), 1u);
+}
+
+// A real full disk: a 64 KiB tmpfs (mounting one needs CAP_SYS_ADMIN; skipped without it).
+TEST(WriteFileAtomically, AFullDiskSaysNoSpaceLeftAndKeepsThePreviousFile) {
+  const fs::path mount = freshDir("tmpfs");
+  const std::string command = "mount -t tmpfs -o size=64k tmpfs " + mount.string() + " 2>/dev/null";
+  if (std::system(command.c_str()) != 0) GTEST_SKIP() << "cannot mount a tmpfs here";
+  const std::string path = (mount / "samples.csv").string();
+  writeFileAtomically(path, "old\n");
+  const std::string e = errorOf([&] { writeFileAtomically(path, std::string(1 << 20, 'x')); });
+  const std::string old = contentsOf(path);
+  const std::size_t entries = entriesIn(mount);
+  EXPECT_EQ(std::system(("umount " + mount.string()).c_str()), 0);
+  EXPECT_NE(e.find("cannot write " + path), std::string::npos) << e;
+  EXPECT_NE(e.find("No space left on device"), std::string::npos) << e;
+  EXPECT_EQ(old, "old\n");
+  EXPECT_EQ(entries, 1u) << "a temporary file was left behind";
+}
+
+// The run directory's pattern: every file written before any is renamed, so a failure in the
+// second leaves the first one's previous content too.
+TEST(PendingFile, AFailureBeforeTheCommitsLeavesEveryPreviousFile) {
+  const fs::path dir = freshDir("pending");
+  const std::string a = (dir / "samples.csv").string(), b = (dir / "summary.json").string();
+  writeFileAtomically(a, "old a\n");
+  writeFileAtomically(b, "old b\n");
+  const std::string e = errorUnderFileSizeLimit([&] {
+    PendingFile first(a, "new a\n");
+    PendingFile second(b, std::string(5000, 'x'));
+    first.commit();
+    second.commit();
+  });
+  EXPECT_NE(e.find("cannot write " + b), std::string::npos) << e;
+  EXPECT_EQ(contentsOf(a), "old a\n");
+  EXPECT_EQ(contentsOf(b), "old b\n");
+  EXPECT_EQ(entriesIn(dir), 2u) << "a temporary file was left behind";
+  {
+    PendingFile first(a, "new a\n");
+    first.commit();
+  }
+  EXPECT_EQ(contentsOf(a), "new a\n");
+}
+
+TEST(WriteFileIfAbsent, OnlyTheFirstWriterCreatesTheFile) {
+  const fs::path dir = freshDir("absent");
+  const std::string path = (dir / "batch_manifest.json").string();
+  EXPECT_TRUE(writeFileIfAbsent(path, "first\n"));
+  EXPECT_FALSE(writeFileIfAbsent(path, "second\n"));
+  EXPECT_EQ(contentsOf(path), "first\n");
+  EXPECT_EQ(entriesIn(dir), 1u);
+}
+
+TEST(TemporaryPath, EveryCallNamesAnotherFileAndKeepsTheSuffix) {
+  const std::string a = temporaryPath("/d/video.mp4", ".mp4"),
+                    b = temporaryPath("/d/video.mp4", ".mp4");
+  EXPECT_NE(a, b);
+  EXPECT_EQ(a.rfind("/d/video.mp4.tmp.", 0), 0u) << a;
+  EXPECT_EQ(a.substr(a.size() - 4), ".mp4") << a;
 }
 
 TEST(WriteFileAtomically, AMissingDirectoryNamesTheFileAndTheReason) {
