@@ -6,6 +6,7 @@ add_library(ft_experiments
   bench.cc
   bootstrap.cc
   components.cc
+  directory_lock.cc
   metrics.cc
   plugin.cc
   process_pool.cc

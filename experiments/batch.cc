@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include "experiments/batch_plan.h"
 #include "experiments/batch_progress.h"
 #include "experiments/batch_summary.h"
+#include "experiments/directory_lock.h"
 #include "experiments/plugin.h"
 #include "experiments/process_pool.h"
 #include "experiments/run.h"
@@ -31,6 +33,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 constexpr const char* kManifest = "batch_manifest.json";
+constexpr const char* kLock = "batch.lock";
 constexpr std::chrono::milliseconds kWaitSlice{250};
 constexpr std::size_t kStderrTailBytes = 4096;
 constexpr int kStderrTailLines = 20;
@@ -115,11 +118,10 @@ void compareManifests(const fs::path& path, const Json& found, const Json& wante
 void checkOrWriteManifest(const fs::path& dir, const BatchPlan& plan) {
   const fs::path path = dir / kManifest;
   const Json wanted = manifestJson(plan);
-  if (fs::exists(path)) {
-    compareManifests(path, readJsonFile(path), wanted);
-  } else {
-    writeFileAtomically(path, wanted.dump(2) + "\n");
-  }
+  // Created only where none exists, in one step (shards on several hosts may start at once): the
+  // first writer's manifest stands, and every other batch is compared with it.
+  if (!fs::exists(path) && writeFileIfAbsent(path, wanted.dump(2) + "\n")) return;
+  compareManifests(path, readJsonFile(path), wanted);
 }
 
 BatchPlan planFromManifest(const fs::path& dir) {
@@ -232,13 +234,19 @@ std::string rangesText(const std::vector<int>& sorted) {
   return out;
 }
 
-/// Writes the batch's outputs from its run directories; returns the missing runs.
-std::vector<int> writeOutputs(const fs::path& dir, const BatchPlan& plan) {
+/// The runs of a batch that did not end ok.
+struct NotOk {
+  std::vector<int> missing, failed;
+};
+
+/// Writes the batch's outputs from its run directories; returns the runs not ok.
+NotOk writeOutputs(const fs::path& dir, const BatchPlan& plan) {
   std::vector<RunRecord> records;
-  std::vector<int> missing;
+  NotOk not_ok;
   for (int k = 0; k < plan.runCount(); ++k) {
     records.push_back(readRunRecord(plan, dir.string(), k));
-    if (records.back().status == RunStatus::kMissing) missing.push_back(k);
+    if (records.back().status == RunStatus::kMissing) not_ok.missing.push_back(k);
+    if (records.back().status == RunStatus::kFailed) not_ok.failed.push_back(k);
   }
   writeFileAtomically(dir / "batch.csv", batchCsv(plan, records));
   writeFileAtomically(dir / "batch_error_samples.csv",
@@ -268,7 +276,7 @@ std::vector<int> writeOutputs(const fs::path& dir, const BatchPlan& plan) {
         fmt(h["median_ci95"][1]).c_str());
   }
   std::fflush(stdout);
-  return missing;
+  return not_ok;
 }
 
 std::string shardMarkerName(int index, int count) {
@@ -373,6 +381,8 @@ class BatchRunner {
   }
 
   int stopSignal() const { return pool_.stopSignal(); }
+  /// The runs that failed (their failure.json written).
+  int failed() const { return failed_; }
   /// The runs that a rerun has to run: never started, or stopped by the signal.
   int left() const { return static_cast<int>(to_do_->size() - next_) + interrupted_; }
 
@@ -394,6 +404,7 @@ class BatchRunner {
       writeFailure(run_dir, plan_, k, e.what(), nullptr, "");
       progress_.note("run " + std::to_string(k) + " failed: " + e.what());
       progress_.runEnded(true);
+      ++failed_;
       return;
     }
     ChildCommand c;
@@ -435,6 +446,7 @@ class BatchRunner {
       progress_.note("run " + std::to_string(e.id) + " failed: " + reason + " (see " +
                      (run_dir / "stderr.txt").string() + ")");
       progress_.runEnded(true);
+      ++failed_;
     }
   }
 
@@ -463,6 +475,7 @@ class BatchRunner {
   const std::vector<int>* to_do_ = nullptr;
   std::size_t next_ = 0;
   int interrupted_ = 0;
+  int failed_ = 0;
   bool forwarded_ = false, killed_ = false;
 };
 
@@ -491,6 +504,19 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
   const std::string self = selfExecutable();
 
   const fs::path dir(options.out_dir);
+  fs::create_directories(dir);
+  const std::string what = "the batch directory " + dir.string();
+  const DirectoryLock batch_lock(
+      (dir / kLock).string(),
+      owned.shard_count ? DirectoryLock::Mode::kShared : DirectoryLock::Mode::kExclusive, what);
+  std::optional<DirectoryLock> shard_lock;
+  if (owned.shard_count != 0) {
+    fs::create_directories(dir / "shards");
+    shard_lock.emplace(
+        (dir / "shards" / (shardMarkerName(owned.shard_index, owned.shard_count) + ".lock"))
+            .string(),
+        DirectoryLock::Mode::kExclusive, "shard " + options.shard + " of " + what);
+  }
   fs::create_directories(dir / "runs");
   checkOrWriteManifest(dir, plan);
 
@@ -501,33 +527,63 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
 
   BatchProgress progress(stdout, ::isatty(STDOUT_FILENO) == 1, owned.range.end - owned.range.begin,
                          already_done, static_cast<int>(to_do.size()));
-  BatchRunner runner(plan, dir, jobs, wrapper, self, options.plugins, progress);
-  runner.run(to_do);
-  progress.finish();
+  int stop_signal = 0, left = 0, failed = 0;
+  {
+    // The runner's pool blocks SIGINT and SIGTERM while it lives; it ends here, so that the
+    // summary below is stopped by a signal like any other program.
+    BatchRunner runner(plan, dir, jobs, wrapper, self, options.plugins, progress);
+    runner.run(to_do);
+    progress.finish();
+    stop_signal = runner.stopSignal();
+    left = runner.left();
+    failed = runner.failed();
+  }
 
-  if (runner.stopSignal() != 0) {
+  if (stop_signal != 0) {
     std::printf(
         "batch: stopped by signal %d (%s); %d runs left to run: rerun the same command "
         "to finish them\n",
-        runner.stopSignal(), strsignal(runner.stopSignal()), runner.left());
+        stop_signal, strsignal(stop_signal), left);
     std::fflush(stdout);
-    return 128 + runner.stopSignal();
+    return 128 + stop_signal;
   }
   if (owned.shard_count != 0) {
     writeShardMarker(dir, owned);
     std::printf("batch: shard %s done; merge the shards with: fieldtrack batch --merge %s\n",
                 options.shard.c_str(), dir.c_str());
+    if (failed > 0) {
+      std::fprintf(stderr,
+                   "fieldtrack batch: %d runs of shard %s failed (see their "
+                   "failure.json); a rerun retries them\n",
+                   failed, options.shard.c_str());
+      return 1;
+    }
     return 0;
   }
-  writeOutputs(dir, plan);
+  const NotOk not_ok = writeOutputs(dir, plan);
+  if (!not_ok.failed.empty()) {
+    std::fprintf(stderr,
+                 "fieldtrack batch: %zu of %d runs failed (runs %s; see their failure.json); the "
+                 "batch is not complete, and a rerun retries them\n",
+                 not_ok.failed.size(), plan.runCount(), rangesText(not_ok.failed).c_str());
+    return 1;
+  }
   return 0;
 }
 
 int mergeBatch(const std::string& dir_text) {
   const fs::path dir(dir_text);
+  const DirectoryLock lock((dir / kLock).string(), DirectoryLock::Mode::kExclusive,
+                           "the batch directory " + dir.string());
   const BatchPlan plan = planFromManifest(dir);
-  const std::vector<int> missing = writeOutputs(dir, plan);
-  if (missing.empty()) return 0;
+  const NotOk not_ok = writeOutputs(dir, plan);
+  if (!not_ok.failed.empty()) {
+    std::fprintf(stderr, "fieldtrack batch --merge %s: %zu of %d runs failed (runs %s)\n",
+                 dir.c_str(), not_ok.failed.size(), plan.runCount(),
+                 rangesText(not_ok.failed).c_str());
+  }
+  const std::vector<int>& missing = not_ok.missing;
+  if (missing.empty()) return not_ok.failed.empty() ? 0 : 1;
   std::string message = "fieldtrack batch --merge " + dir.string() + ": " +
                         std::to_string(missing.size()) + " of " + std::to_string(plan.runCount()) +
                         " runs missing (runs " + rangesText(missing) + ")";

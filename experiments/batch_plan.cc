@@ -13,8 +13,10 @@ constexpr int kSeedBits = 53;
 
 BatchPlan::BatchPlan(Scenario base, int seeds, const std::vector<std::string>& vary_args)
     : base_(std::move(base)), seeds_(seeds) {
-  if (seeds < 1) {
-    throw ScenarioError("--runs", "", "expected at least 1 run, found " + std::to_string(seeds));
+  if (seeds < 1 || seeds > kMaxBatchRuns) {
+    throw ScenarioError(
+        "--runs", "",
+        "expected 1 to " + std::to_string(kMaxBatchRuns) + " runs, found " + std::to_string(seeds));
   }
   std::vector<std::string> seen;
   for (const std::string& arg : vary_args) {
@@ -26,6 +28,21 @@ BatchPlan::BatchPlan(Scenario base, int seeds, const std::vector<std::string>& v
       seen.push_back(key);
     }
     specs_.push_back(std::move(spec));
+  }
+
+  // The run count, checked in 64 bits before anything of its size is built.
+  long long runs = seeds;
+  std::string lists;
+  for (const VarySpec& spec : specs_) {
+    if (spec.isDrawn()) continue;
+    runs *= static_cast<long long>(spec.values.size());
+    lists += " x " + std::to_string(spec.values.size()) + " (--vary " + spec.keys.front() + ")";
+    if (runs > kMaxBatchRuns) {
+      throw ScenarioError("--runs", "",
+                          "--runs " + std::to_string(seeds) + lists + " is more than " +
+                              std::to_string(kMaxBatchRuns) +
+                              " runs, the most one batch holds; split it into several batches");
+    }
   }
 
   // The cross product of the comma lists, the last list varying fastest.

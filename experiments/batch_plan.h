@@ -30,10 +30,17 @@ struct RunRange {
   int begin = 0, end = 0;
 };
 
+/// Most runs (seeds x alternatives) one batch may hold: every run is a child process and a run
+/// directory, and the summary holds every run's metrics in memory; beyond this a batch is
+/// several batches (or --shard slices of one on a cluster). Far below INT_MAX, so no count of
+/// runs overflows an int.
+inline constexpr int kMaxBatchRuns = 100000;
+
 class BatchPlan {
  public:
   /// Parses the `--vary` arguments against `base` (ScenarioError naming the spec) and refuses a
-  /// key varied twice. `seeds` >= 1.
+  /// key varied twice. `seeds` in [1, kMaxBatchRuns]; ScenarioError naming --runs and --vary when
+  /// seeds x alternatives exceeds kMaxBatchRuns (checked before the alternatives are built).
   BatchPlan(Scenario base, int seeds, const std::vector<std::string>& vary_args);
 
   const Scenario& base() const { return base_; }

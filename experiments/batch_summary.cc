@@ -200,7 +200,7 @@ Json batchSummaryJson(const BatchPlan& plan, const std::vector<RunRecord>& recor
   Json j;
   j["schema_version"] = 1;
   j["fieldtrack_version"] = versionString();
-  j["complete"] = count(-1, RunStatus::kMissing) == 0;
+  j["complete"] = count(-1, RunStatus::kMissing) == 0 && count(-1, RunStatus::kFailed) == 0;
   j["runs"] = {{"total", records.size()},
                {"ok", count(-1, RunStatus::kOk)},
                {"failed", count(-1, RunStatus::kFailed)},
@@ -236,7 +236,8 @@ Json batchSummaryJson(const BatchPlan& plan, const std::vector<RunRecord>& recor
   j["alternatives"] = alternatives;
 
   Json paired = Json::array();
-  for (int a = 0; a < n_alt; ++a) {
+  const bool pairs = n_alt <= kMaxPairedAlternatives;
+  for (int a = 0; pairs && a < n_alt; ++a) {
     for (int b = a + 1; b < n_alt; ++b) {
       Json jp;
       jp["a"] = plan.alternatives()[a].label;
@@ -250,6 +251,10 @@ Json batchSummaryJson(const BatchPlan& plan, const std::vector<RunRecord>& recor
     }
   }
   j["paired"] = paired;
+  if (!pairs) {
+    j["paired_omitted"] = std::to_string(n_alt) + " alternatives: pairs are compared for at most " +
+                          std::to_string(kMaxPairedAlternatives);
+  }
 
   Json failed = Json::array(), missing = Json::array();
   for (const RunRecord& r : records) {

@@ -58,12 +58,19 @@ RunRecord readRunRecord(const BatchPlan& plan, const std::string& batch_dir, int
 /// metrics. Numbers are written exactly (formatDoubleExact); a null metric is an empty cell.
 std::string batchCsv(const BatchPlan& plan, const std::vector<RunRecord>& records);
 
+/// Most alternatives whose every pair batch_summary.json compares: the pairs grow as A^2 / 2 and
+/// each costs a bootstrap over the seeds, so 215 alternatives (23,005 pairs) would take the
+/// summary hours; above it `paired` is empty and `paired_omitted` says why.
+inline constexpr int kMaxPairedAlternatives = 20;
+
 /// batch_summary.json:
-///   complete (no run missing), runs {total, ok, failed, missing}, seeds, batch_seed, vary,
+///   complete (every run ok: none missing, none failed), runs {total, ok, failed, missing}, seeds,
+///   batch_seed, vary,
 ///   bootstrap {method, resamples, confidence},
 ///   alternatives[]: {label, settings, runs, ok, failed, metrics {NAME: {n, mean, median, p95,
 ///     max, mean_ci95 [lo, hi], median_ci95 [lo, hi]}}} over the ok runs where NAME is not null,
-///   paired[]: for every two alternatives a, b: {a, b, metrics {NAME: {pairs, median_difference
+///   paired[] (empty, and paired_omitted a sentence, above kMaxPairedAlternatives alternatives):
+///     for every two alternatives a, b: {a, b, metrics {NAME: {pairs, median_difference
 ///     (a - b), median_difference_ci95, a_better, b_better, ties}}} over the seeds where both are
 ///     ok and not null (conditions have no better side: no counts),
 ///   failed_runs[] {index, seed, alternative, failure}, missing_runs[] (indices).

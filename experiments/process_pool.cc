@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -89,8 +90,13 @@ void ProcessPool::start(int id, const ChildCommand& command) {
   const int out = openOrThrow(command.stdout_path, O_WRONLY | O_CREAT | O_TRUNC);
   const int err = openOrThrow(command.stderr_path, O_WRONLY | O_CREAT | O_TRUNC);
   const auto started = std::chrono::steady_clock::now();
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
+    // The child dies with its parent: a killed batch leaves no run writing into its directory.
+    // Should the parent have died before the request took hold, the child is already orphaned
+    // (its parent pid changed) and ends itself.
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
     sigprocmask(SIG_SETMASK, &previous_mask_, nullptr);
     if (::dup2(in, 0) < 0 || ::dup2(out, 1) < 0 || ::dup2(err, 2) < 0) ::_exit(127);
     ::execve(argv[0], argv.data(), envp.data());

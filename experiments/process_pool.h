@@ -5,6 +5,9 @@
 // signal is recorded for the caller, who forwards it to the children and waits for them, and no
 // signal is lost between two waits. The children start with the signal mask the process had before.
 //
+// Every child is started with PR_SET_PDEATHSIG = SIGKILL: when the batch process dies, however it
+// dies, its children die too and write nothing more.
+//
 // Fork happens in a process that holds no thread pool and no GL context (the batch parent never
 // runs a simulation); between fork and exec the child makes only async-signal-safe calls.
 

@@ -28,6 +28,32 @@ TEST(BatchPlan, RunSeedsAreDistinctBelow2To53AndRecordedInTheRunScenario) {
   EXPECT_EQ(seeds.size(), 50u);
 }
 
+// --runs 10000000 with 215 alternatives once printed "-2144967296 runs" (int overflow).
+TEST(BatchPlan, ARunCountBeyondTheCapIsRefusedBeforeItOverflows) {
+  std::string values = "0";
+  for (int v = 1; v <= 214; ++v) values += "," + std::to_string(v);
+  try {
+    const BatchPlan plan(withSeed(1), 10000000, {});
+    ADD_FAILURE() << "no error for 10000000 seeds";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected 1 to 100000 runs, found 10000000"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    const BatchPlan plan(withSeed(1), kMaxBatchRuns, {"nmpc.weight_x=" + values});
+    ADD_FAILURE() << "no error for " << kMaxBatchRuns << " x 215 runs";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("--runs 100000 x 215 (--vary nmpc.weight_x) is more than "
+                                         "100000 runs"),
+              std::string::npos)
+        << e.what();
+  }
+  const BatchPlan at_cap(withSeed(1), kMaxBatchRuns / 215, {"nmpc.weight_x=" + values});
+  EXPECT_EQ(at_cap.runCount(), kMaxBatchRuns / 215 * 215);
+  EXPECT_EQ(at_cap.shard(4, 4).end, at_cap.runCount());
+}
+
 TEST(BatchPlan, RunSeedsFollowTheBatchSeed) {
   const BatchPlan a(withSeed(5), 3, {}), b(withSeed(5), 3, {}), c(withSeed(6), 3, {});
   EXPECT_EQ(a.seedOf(2), b.seedOf(2));

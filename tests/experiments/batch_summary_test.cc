@@ -89,6 +89,35 @@ TEST(BatchSummary, FailedRunsAndNullsAreLeftOutOfTheDistributions) {
   EXPECT_EQ(j["paired"][0]["metrics"]["kappa_rmse"]["pairs"], 3);
 }
 
+TEST(BatchSummary, ABatchWithACrashedRunIsNotComplete) {
+  const BatchPlan plan = twoAlternatives();
+  auto recs = records(plan, "kappa_rmse", {0.1, 0.2, 0.3, 0.4, 0.5}, {1, 1, 1, 1, 1});
+  EXPECT_TRUE(batchSummaryJson(plan, recs)["complete"].get<bool>());
+  recs[3].status = RunStatus::kFailed;
+  recs[3].failure = "signal 11 (SIGSEGV)";
+  EXPECT_FALSE(batchSummaryJson(plan, recs)["complete"].get<bool>());
+}
+
+// 215 alternatives made 23,005 pairs, each a bootstrap: the summary ran for minutes.
+TEST(BatchSummary, PairsAreOmittedAndSaidSoBeyondTheirCap) {
+  std::string values = "0";
+  for (int v = 1; v <= kMaxPairedAlternatives; ++v) values += "," + std::to_string(v);
+  const BatchPlan plan(Scenario::defaults(), 2, {"nmpc.weight_x=" + values});
+  ASSERT_EQ(plan.alternatives().size(), static_cast<std::size_t>(kMaxPairedAlternatives + 1));
+  const auto recs = records(plan, "kappa_rmse", {0.1, 0.2}, {0.3, 0.4});
+  const auto j = batchSummaryJson(plan, recs);
+  EXPECT_TRUE(j["paired"].empty());
+  EXPECT_EQ(j["paired_omitted"], std::to_string(kMaxPairedAlternatives + 1) +
+                                     " alternatives: pairs are compared for at most " +
+                                     std::to_string(kMaxPairedAlternatives));
+  const BatchPlan at_cap(Scenario::defaults(), 2,
+                         {"nmpc.weight_x=" + values.substr(0, values.rfind(','))});
+  const auto k = batchSummaryJson(at_cap, records(at_cap, "kappa_rmse", {0.1, 0.2}, {0.3, 0.4}));
+  EXPECT_EQ(k["paired"].size(),
+            static_cast<std::size_t>(kMaxPairedAlternatives * (kMaxPairedAlternatives - 1) / 2));
+  EXPECT_FALSE(k.contains("paired_omitted"));
+}
+
 TEST(BatchSummary, SummaryIsDeterministic) {
   const BatchPlan plan = twoAlternatives();
   const auto recs = records(plan, "kappa_rmse", {0.1, 0.2, 0.3, 0.4, 0.5}, {1, 2, 3, 4, 5});

@@ -11,7 +11,9 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
+#include <vector>
 
 #include "batch_test_support.h"
 
@@ -38,6 +40,15 @@ std::map<fs::path, fs::file_time_type> summaryTimes(const fs::path& dir) {
 }
 
 nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readFile(p)); }
+
+/// A process that exists and is no zombie (a killed orphan waits for its new parent to reap it).
+bool alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(stat, text)) return false;
+  const std::size_t paren = text.rfind(')');
+  return paren != std::string::npos && paren + 2 < text.size() && text[paren + 2] != 'Z';
+}
 
 TEST(Batch, SmallBatchWritesItsDirectory) {
   const fs::path dir = freshDir("ft_batch_small") / "b";
@@ -91,7 +102,8 @@ TEST(Batch, ARunReplaysAloneFromItsScenarioByteForByte) {
   EXPECT_EQ(readFile(root / "replay" / "samples.csv"), readFile(run / "samples.csv"));
 }
 
-TEST(Batch, AFailedRunIsRecordedAndTheOthersComplete) {
+// A batch whose runs crashed once exited 0 and reported "complete": true.
+TEST(Batch, AFailedRunIsRecordedTheOthersCompleteAndTheBatchExitsNonZero) {
   const fs::path root = freshDir("ft_batch_fail");
   const fs::path dir = root / "b";
   // Alternative 1 makes every run fail at its start (speed_min above speed_max), with exit 2.
@@ -103,8 +115,13 @@ TEST(Batch, AFailedRunIsRecordedAndTheOthersComplete) {
       "ulimit -c 0\ncase \"$3\" in */runs/2/*) kill -SEGV $$ ;; esac\nexec \"$@\"\n");
   const auto r = testing::shell("FIELDTRACK_BATCH_WRAPPER=" + (root / "crash.sh").string() + " " +
                                 FIELDTRACK_EXE + " " + cmd);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("fieldtrack batch: 3 of 4 runs failed (runs 1-3; see their "
+                          "failure.json); the batch is not complete"),
+            std::string::npos)
+      << r.output;
   const auto s = readJson(dir / "batch_summary.json");
+  EXPECT_FALSE(s["complete"].get<bool>());
   EXPECT_EQ(s["runs"]["ok"], 1);
   EXPECT_EQ(s["runs"]["failed"], 3);
   const auto crash = readJson(dir / "runs" / "2" / "failure.json");
@@ -119,7 +136,7 @@ TEST(Batch, AFailedRunIsRecordedAndTheOthersComplete) {
 
   // A rerun retries the failed runs: the crash does not recur, the bad alternative fails again.
   const auto again = fieldtrack(cmd);
-  ASSERT_EQ(again.exit_code, 0) << again.output;
+  ASSERT_EQ(again.exit_code, 1) << again.output;
   EXPECT_FALSE(fs::exists(dir / "runs" / "2" / "failure.json"));
   EXPECT_EQ(readJson(dir / "batch_summary.json")["runs"]["failed"], 2);
 }
@@ -195,6 +212,71 @@ TEST(Batch, AKilledBatchIsFinishedByARerunWithoutRedoingRuns) {
     EXPECT_EQ(fs::last_write_time(run / "summary.json"), time) << run << " was run again";
   }
   EXPECT_EQ(readJson(dir / "batch_summary.json")["runs"]["ok"], kRuns);
+}
+
+TEST(Batch, ASecondBatchIntoABusyDirectoryIsRefusedAndAStaleLockIsTaken) {
+  const fs::path root = freshDir("ft_batch_lock");
+  const fs::path dir = root / "b";
+  testing::writeScript(root / "slow.sh", "sleep 3\nexec \"$@\"\n");
+  setenv("FIELDTRACK_BATCH_WRAPPER", (root / "slow.sh").c_str(), 1);
+  const std::string args = "batch --runs 2 --out " + dir.string() + " --set duration_s=5 --jobs 2";
+  const pid_t first = testing::startFieldtrack(args, (root / "first.log").string());
+  unsetenv("FIELDTRACK_BATCH_WRAPPER");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!fs::exists(dir / "batch_manifest.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // The same batch and one with another plan are both refused while the first runs.
+  for (const std::string& second :
+       {args, "batch --runs 2 --seed 9 --out " + dir.string() + " --set duration_s=5"}) {
+    const auto r = fieldtrack(second);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("the batch directory " + dir.string() +
+                            " is in use by another fieldtrack batch (pid " + std::to_string(first) +
+                            " on "),
+              std::string::npos)
+        << r.output;
+  }
+  // Killed outright, the first batch leaves its lock file: stale, and taken by the next batch.
+  kill(first, SIGKILL);
+  testing::waitFor(first, 10.0);
+  ASSERT_TRUE(fs::exists(dir / "batch.lock"));
+  const auto r = fieldtrack(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(completeRuns(dir), 2);
+}
+
+// Children orphaned by a killed batch once kept running and writing into its directory.
+TEST(Batch, ChildrenDieWithAKilledBatch) {
+  const fs::path root = freshDir("ft_batch_orphans");
+  const fs::path dir = root / "b";
+  // Each run records its pid, then sleeps in its own process (exec keeps the pid).
+  testing::writeScript(root / "record.sh",
+                       "echo $$ >> " + (root / "pids").string() + "\nexec sleep 60\n");
+  setenv("FIELDTRACK_BATCH_WRAPPER", (root / "record.sh").c_str(), 1);
+  const pid_t batch = testing::startFieldtrack("batch --runs 2 --out " + dir.string() + " --jobs 2",
+                                               (root / "batch.log").string());
+  unsetenv("FIELDTRACK_BATCH_WRAPPER");
+  std::vector<pid_t> children;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (children.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    children.clear();
+    std::istringstream in(fs::exists(root / "pids") ? readFile(root / "pids") : "");
+    for (pid_t p; in >> p;) children.push_back(p);
+  }
+  ASSERT_EQ(children.size(), 2u);
+  kill(batch, SIGKILL);
+  testing::waitFor(batch, 10.0);
+  for (const pid_t child : children) {
+    bool gone = false;
+    for (int i = 0; i < 200 && !gone; ++i) {
+      gone = !alive(child);
+      if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_TRUE(gone) << "child " << child << " outlived its batch";
+    if (!gone) kill(child, SIGKILL);
+  }
 }
 
 TEST(Batch, ShardsMergedEqualOneLocalBatch) {
