@@ -6,10 +6,15 @@ ft_add_test(closed_loop_kinematic_test SOURCES closed_loop_kinematic_test.cc LIB
 ft_add_test(cli_test SOURCES cli_test.cc LIBS ft_experiments nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
 add_dependencies(cli_test fieldtrack)
+ft_add_test(cli_limits_test SOURCES cli_limits_test.cc batch_test_support.cc
+            LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_limits_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
+add_dependencies(cli_limits_test fieldtrack)
 ft_add_test(vary_spec_test SOURCES vary_spec_test.cc LIBS ft_experiments)
 ft_add_test(batch_plan_test SOURCES batch_plan_test.cc LIBS ft_experiments)
 ft_add_test(bootstrap_test SOURCES bootstrap_test.cc LIBS ft_experiments)
 ft_add_test(batch_summary_test SOURCES batch_summary_test.cc LIBS ft_experiments)
+ft_add_test(directory_lock_test SOURCES directory_lock_test.cc LIBS ft_experiments)
 ft_add_test(batch_test SOURCES batch_test.cc batch_test_support.cc
             LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(batch_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
