@@ -29,7 +29,7 @@ std::vector<KeySpec> loopKeys() {
     choice("estimator", estimatorRegistry().names(), "mhe", "state and slip estimator (`fieldtrack components` describes each)"),
     choice("controller", controllerRegistry().names(), "nmpc", "path-tracking controller (`fieldtrack components` describes each)"),
     integer("seed", 1, atLeast(0), "run seed; every random stream (sensor noise, terrain) is derived from it"),
-    real("duration_s", "s", 0.0, closed(0, kMaxRunDuration_s), "simulated time; 0 = the reference's duration, which may not exceed 3600 s either"),
+    real("duration_s", "s", 0.0, closed(0, kMaxRunDuration_s), "simulated time; 0 = the reference's duration"),
     choice("soil", soilRegistry().names(), "wet", "soil of the field: dry grass, wet grass (the paper's), mud, or the hard test surface"),
 
     real("physics.rate_hz", "Hz", 1000.0, closed(100, 10000), "rate of the physics ticks: terrain contact, tire-soil forces, rigid-body step"),

@@ -39,8 +39,16 @@ RunTrack RunTrack::fromSamples(const CsvTable& s) {
   r.p_W_true = points("true_x_m", "true_y_m");
   r.p_W_est = points("est_x_m", "est_y_m");
   r.p_W_ref = points("ref_x_m", "ref_y_m");
-  r.p_W_gps = points("meas_gps_x_m", "meas_gps_y_m");
-  for (double v : s.numbers("gps_valid")) r.gps_valid.push_back(v != 0.0 ? 1 : 0);
+  // A GPS fix is a sensor reading, which a fault may make non-finite: such a fix is drawn as
+  // invalid (at the true position) rather than refused.
+  const std::vector<double> gx = s.numbers("meas_gps_x_m"), gy = s.numbers("meas_gps_y_m");
+  const std::vector<double> valid = s.numbers("gps_valid");
+  for (std::size_t i = 0; i < gx.size(); ++i) {
+    const bool usable =
+        std::abs(gx[i]) <= kRecordCoordinateLimit_m && std::abs(gy[i]) <= kRecordCoordinateLimit_m;
+    r.p_W_gps.push_back(usable ? Eigen::Vector2d(gx[i], gy[i]) : r.p_W_true[i]);
+    r.gps_valid.push_back(usable && valid[i] != 0.0 ? 1 : 0);
+  }
   r.heading_rad = s.boundedNumbers("true_heading_rad", kRecordCoordinateLimit_m);
   r.steer_rad = s.boundedNumbers("true_delta_rad", kRecordCoordinateLimit_m);
   r.kappa_hat = s.numbers("est_kappa");

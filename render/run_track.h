@@ -48,6 +48,7 @@ struct RunTrack {
   /// time_error_true_m, time_error_est_m. Throws CsvError naming the line and column for a missing
   /// column, a time that is not finite or does not increase, or a position or angle that is not
   /// finite or lies beyond kRecordCoordinateLimit_m; std::runtime_error for fewer than two samples.
+  /// A GPS fix beyond the limit (a faulted sensor's NaN) is read as invalid, at the true position.
   static RunTrack fromSamples(const CsvTable& samples);
   /// Fills travel_m and unwraps heading_rad, then checks the sizes and times as fromSamples does.
   void finish();
