@@ -573,9 +573,9 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
 
 int mergeBatch(const std::string& dir_text) {
   const fs::path dir(dir_text);
+  const BatchPlan plan = planFromManifest(dir);  // first: it names a directory that is no batch's
   const DirectoryLock lock((dir / kLock).string(), DirectoryLock::Mode::kExclusive,
                            "the batch directory " + dir.string());
-  const BatchPlan plan = planFromManifest(dir);
   const NotOk not_ok = writeOutputs(dir, plan);
   if (!not_ok.failed.empty()) {
     std::fprintf(stderr, "fieldtrack batch --merge %s: %zu of %d runs failed (runs %s)\n",
