@@ -513,7 +513,9 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
   if (owned.shard_count != 0) {
     fs::create_directories(dir / "shards");
     shard_lock.emplace(
-        (dir / "shards" / (shardMarkerName(owned.shard_index, owned.shard_count) + ".lock"))
+        // Not named like a completion record (I-of-N.json), which missingShards() counts.
+        (dir / "shards" /
+         (std::to_string(owned.shard_index) + "-of-" + std::to_string(owned.shard_count) + ".lock"))
             .string(),
         DirectoryLock::Mode::kExclusive, "shard " + options.shard + " of " + what);
   }
