@@ -38,6 +38,10 @@ struct ActuatorFault {
   double steer_rate_max_radps = 0.1;  ///< |u2| at most, saturated [rad/s]
 };
 
+/// Longest simulated time of one run [s]: an hour of field work is 5 km of strips at the paper's
+/// 1.5 m/s, and the recorder keeps every sample in memory, so memory grows with the duration.
+inline constexpr double kMaxRunDuration_s = 3600.0;
+
 struct SimulatorOptions {
   double physics_rate_hz = 1000.0;
   double actuation_period_s = 0.005;
@@ -53,7 +57,8 @@ struct SimulatorError : std::runtime_error {
 
 class Simulator {
  public:
-  /// Throws SimulatorError when the periods are not whole multiples of the physics tick.
+  /// Throws SimulatorError when the periods are not whole multiples of the physics tick, or the
+  /// duration is not in [0, kMaxRunDuration_s].
   /// @param supervisor the loop's health checks, or nullptr for none. Either way the controller's
   ///        own safe stop (SolverHealth::safe_stop) is a stop of the loop, for good.
   Simulator(const SimulatorOptions& options, Plant& plant, Estimator& estimator,

@@ -6,6 +6,7 @@ add_library(ft_experiments
   bench.cc
   bootstrap.cc
   components.cc
+  directory_lock.cc
   fault_campaign.cc
   fault_profile.cc
   health.cc
