@@ -1,5 +1,6 @@
 add_library(ft_controller
   controller_registry.cc
+  implement_lift.cc
   lqr_controller.cc
   nmpc.cc
   nmpc_controller.cc

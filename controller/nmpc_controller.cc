@@ -7,8 +7,12 @@
 namespace ft {
 
 NmpcController::NmpcController(const KinematicModel& model, const NmpcOptions& options,
-                               const Reference& reference, bool fixed_params)
-    : nmpc_(model, options), reference_(reference), fixed_params_(fixed_params) {}
+                               const Reference& reference, bool fixed_params,
+                               const LateralIntegralOptions& integral)
+    : nmpc_(model, options),
+      reference_(reference),
+      fixed_params_(fixed_params),
+      integral_(integral) {}
 
 void NmpcController::fillReferences(double t_s) {
   auto& refs = nmpc_.references();
@@ -20,8 +24,8 @@ void NmpcController::fillReferences(double t_s) {
     const double t = t_s + i * Ts;
     if (t <= t_end) {
       const ReferencePoint r = reference_.at(t);
-      refs(0, i) = r.x_m;
-      refs(1, i) = r.y_m;
+      refs(0, i) = r.x_m + shift_W_m_.x();
+      refs(1, i) = r.y_m + shift_W_m_.y();
     } else {
       // Past its end the reference goes on along its last tangent at its last speed, so the
       // horizon never sees a reference that stops dead (the run ends at the reference's end).
@@ -42,6 +46,16 @@ Command NmpcController::feedback(const Estimate& estimate, double t_s) {
   }
   const ParamVec p = fixed_params_ ? ParamVec::Ones() : estimate.p;
   const AugVec z0 = augment(estimate.x, p);
+  if (integral_.gain_1ps > 0.0) {
+    const ReferencePoint r = reference_.at(t_s);
+    if (r.segment == Segment::kStrip) {
+      const Eigen::Vector2d n(-std::sin(r.heading_rad), std::cos(r.heading_rad));
+      const double e = (estimate.x(Ix::x) - r.x_m) * n.x() + (estimate.x(Ix::y) - r.y_m) * n.y();
+      shift_W_m_ -= integral_.gain_1ps * nmpc_.options().sample_period_s * e * n;
+      const double norm = shift_W_m_.norm();
+      if (norm > integral_.max_shift_m) shift_W_m_ *= integral_.max_shift_m / norm;
+    }
+  }
   if (!initialized_) {
     // The first sample has no preparation before it: build the guess now.
     nmpc_.initialize(z0, reference_.at(t_s).speed_mps);
@@ -117,12 +131,21 @@ ControllerComponent nmpcComponent() {
     real("nmpc.soft_penalty", "1/rad", 1000.0, closed(0, 1e9), "exact-penalty weight on the steering-angle slack"),
     real("nmpc.levenberg_marquardt", "", 0.0, closed(0, 1e6), "Levenberg-Marquardt term added to the Gauss-Newton Hessian's diagonal"),
     integer("nmpc.max_qp_iterations", 100, closed(1, 10000), "iteration limit of the QP solver in one sample"),
+    real("nmpc.lateral_integral_gain_1ps", "1/s", 0.0, closed(0, 10), "offset-free tracking: gain k_i of the estimated lateral offset's integral that shifts the references sideways; 0 = off (the paper's)"),
+    real("nmpc.lateral_integral_max_m", "m", 0.3, closed(0, 5), "offset-free tracking: bound of the references' sideways shift"),
   };
   // clang-format on
+  // What `fieldtrack tune` searches: the input weights against the paper's position weights of 1
+  // (scaling every weight together leaves the optimum where it is; x and y stay equal, so that a
+  // tuning does not depend on how the field lies on the map).
+  c.tunable_keys = {"nmpc.weight_u1", "nmpc.weight_u2"};
   c.make = [](const ScenarioReader& sc,
               const ControllerContext& ctx) -> std::unique_ptr<Controller> {
+    LateralIntegralOptions integral;
+    integral.gain_1ps = sc.getDouble("nmpc.lateral_integral_gain_1ps");
+    integral.max_shift_m = sc.getDouble("nmpc.lateral_integral_max_m");
     return std::make_unique<NmpcController>(ctx.model, nmpcOptionsFrom(sc), ctx.reference,
-                                            ctx.fixed_params);
+                                            ctx.fixed_params, integral);
   };
   return c;
 }

@@ -1,6 +1,16 @@
 #pragma once
 // The NMPC as the loop's Controller: the time-based reference fills the node references, the
 // estimate becomes z0 = (x_hat, p_hat), and the preparation phase runs after the command is out.
+//
+// Offset-free tracking (stack=fieldtrack): a steady push the model does not have (gravity on a
+// cross slope making the tires creep downhill) leaves the NMPC a steady offset, since Eq. 1 says
+// that steering straight holds the line. The estimated lateral offset on the strips,
+// e_k = (p_hat - r(t_k)) . n(t_k) with n the reference's left normal, is integrated as a vector
+// in W, since the push is fixed to the field (downhill) while n turns over in every U-turn:
+//   S_k = S_{k-1} - k_i Ts e_k n(t_k),   |S_k| <= S_max,
+// held through the headland turns (whose time-based lag is not a sideways push), and every node
+// reference of the horizon is moved by S_k, so the plan aims as far uphill as the tractor creeps
+// down. k_i = 0 (the default, the paper's) leaves the references alone.
 
 #include "controller/controller_registry.h"
 #include "controller/nmpc.h"
@@ -9,11 +19,18 @@
 
 namespace ft {
 
+/// The integral of the lateral offset (offset-free tracking).
+struct LateralIntegralOptions {
+  double gain_1ps = 0.0;     ///< k_i [1/s], >= 0; 0 = off
+  double max_shift_m = 0.3;  ///< bound of the reference shift k_i I [m], >= 0
+};
+
 class NmpcController final : public Controller {
  public:
   /// @param fixed_params use kappa = mu = 1 whatever the estimate says (the ablation).
   NmpcController(const KinematicModel& model, const NmpcOptions& options,
-                 const Reference& reference, bool fixed_params);
+                 const Reference& reference, bool fixed_params,
+                 const LateralIntegralOptions& integral = LateralIntegralOptions{});
 
   std::string name() const override { return "nmpc"; }
   Command feedback(const Estimate& estimate, double t_s) override;
@@ -29,6 +46,8 @@ class NmpcController final : public Controller {
   Nmpc nmpc_;
   const Reference& reference_;
   bool fixed_params_;
+  LateralIntegralOptions integral_;
+  Eigen::Vector2d shift_W_m_ = Eigen::Vector2d::Zero();  // S: the references' shift in W [m]
   bool initialized_ = false;
   SolverHealth health_;
 };

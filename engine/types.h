@@ -63,6 +63,7 @@ struct Command {
   double u1_mps = 0.0;    ///< wheel-speed command [m/s]
   double u2_radps = 0.0;  ///< steering-rate command [rad/s]
   bool brake = false;     ///< lock the wheels (safe stop)
+  bool implement_raised = false;  ///< the implement is lifted out of the ground (no draft)
 };
 
 /// One sensor sample at t_s (docs/design.md, section 4 for the time alignment).
@@ -73,6 +74,12 @@ struct Measurement {
   double delta_rad = 0.0;  ///< steering potentiometer, bicycle-equivalent [rad]
   double u1_mps = 0.0;     ///< wheel speed over the last interval [m/s]
   double u2_radps = 0.0;   ///< steering rate over the last interval [rad/s]
+  /// The IMU (vehicle/imu_sensor.h), in its frame (= B), means over the last interval. Only the
+  /// Bullet tractor carries one; the kinematic plant, whose model has no attitude, leaves
+  /// imu_valid false and both vectors zero.
+  bool imu_valid = false;
+  Eigen::Vector3d gyro_B_radps = Eigen::Vector3d::Zero();  ///< angular rate [rad/s]
+  Eigen::Vector3d accel_B_mps2 = Eigen::Vector3d::Zero();  ///< specific force a - g [m/s^2]
 };
 
 /// Ground truth the plant exposes at a sample (docs/design.md, section 8).

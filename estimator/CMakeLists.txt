@@ -5,6 +5,7 @@ add_library(ft_estimator
   estimator_registry.cc
   mhe.cc
   mhe_estimator.cc
+  terrain_compensation.cc
   truth_estimator.cc
 )
 target_link_libraries(ft_estimator PUBLIC ft_vehicle)

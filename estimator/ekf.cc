@@ -74,15 +74,16 @@ void Ekf::update(const Vec3& y_state, bool gps_valid) {
 }
 
 EkfEstimator::EkfEstimator(const KinematicModel& model, const EkfOptions& options,
-                           bool fixed_params)
+                           bool fixed_params, const TerrainCompensationOptions& terrain)
     : model_(model),
       options_(options),
       ekf_(model, options, fixed_params),
-      course_(options.startup) {}
+      course_(options.startup),
+      terrain_(terrain) {}
 
 Estimate EkfEstimator::estimate(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
-  const Vec3 ys(y.gps_W_m.x(), y.gps_W_m.y(), y.delta_rad);
+  const Eigen::Vector2d c_B = terrain_.update(y, ekf_.state()(Ix::kappa) * y.u1_mps);
   if (!started_) {
     if (!course_.add(y)) {
       const double beta = options_.startup.heading_guess_rad;
@@ -95,14 +96,17 @@ Estimate EkfEstimator::estimate(const Measurement& y) {
     }
     const double beta = course_.heading_rad();
     AugVec z0;
-    z0 << rearAxleFromAntenna(y.gps_W_m, beta, model_.antenna_offset_m()), beta, y.delta_rad, 1.0,
-        1.0;
+    z0 << rearAxleFromAntenna(TerrainCompensation::apply(y.gps_W_m, c_B, beta), beta,
+                              model_.antenna_offset_m()),
+        beta, y.delta_rad, 1.0, 1.0;
     const MatZZ P0 = options_.prior_sigma.cwiseAbs2().asDiagonal();
     ekf_.initialize(z0, P0);
     started_ = true;
   } else {
     ekf_.predict(ControlVec(y.u1_mps, y.u2_radps));
-    ekf_.update(ys, y.gps_valid);
+    // The correction rotates with the predicted heading, the best one before the update.
+    const Eigen::Vector2d fix = TerrainCompensation::apply(y.gps_W_m, c_B, ekf_.state()(Ix::beta));
+    ekf_.update(Vec3(fix.x(), fix.y(), y.delta_rad), y.gps_valid);
   }
   const AugVec& z = ekf_.state();
   Estimate e;
@@ -137,8 +141,10 @@ EstimatorComponent ekfComponent() {
   EstimatorComponent c;
   c.name = "ekf";
   c.description = "extended Kalman filter of the same augmented state, the baseline of Sec. 6";
+  c.keys = terrainCompensationKeys();
   c.make = [](const ScenarioReader& sc, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
-    return std::make_unique<EkfEstimator>(ctx.model, ekfOptionsFrom(sc), ctx.fixed_params);
+    return std::make_unique<EkfEstimator>(ctx.model, ekfOptionsFrom(sc), ctx.fixed_params,
+                                          terrainCompensationOptionsFrom(sc));
   };
   return c;
 }

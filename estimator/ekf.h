@@ -22,6 +22,7 @@
 #include "engine/ocp/rk4_sensitivity.h"
 #include "estimator/course_initializer.h"
 #include "estimator/estimator_registry.h"
+#include "estimator/terrain_compensation.h"
 #include "vehicle/kinematic_model.h"
 
 namespace ft {
@@ -85,7 +86,8 @@ class Ekf {
 class EkfEstimator final : public Estimator {
  public:
   /// @param fixed_params kappa = mu = 1 fixed (the no-adaptation ablation).
-  EkfEstimator(const KinematicModel& model, const EkfOptions& options, bool fixed_params);
+  EkfEstimator(const KinematicModel& model, const EkfOptions& options, bool fixed_params,
+               const TerrainCompensationOptions& terrain = TerrainCompensationOptions{});
 
   std::string name() const override { return "ekf"; }
   Estimate estimate(const Measurement& y) override;
@@ -99,6 +101,7 @@ class EkfEstimator final : public Estimator {
   EkfOptions options_;
   Ekf ekf_;
   CourseInitializer course_;
+  TerrainCompensation terrain_;
   bool started_ = false;
   Eigen::Vector2d last_fix_ = Eigen::Vector2d::Zero();
   EstimatorHealth health_;
@@ -107,7 +110,8 @@ class EkfEstimator final : public Estimator {
 /// The EKF's options from the scenario: the MHE's weights and bounds, so both see the same noise.
 EkfOptions ekfOptionsFrom(const ScenarioReader& sc);
 
-/// The EKF's registration (no keys of its own: it reads the MHE's sensor weights and bounds).
+/// The EKF's registration: the terrain compensation's keys (shared with the MHE); it reads the
+/// MHE's sensor weights and bounds.
 EstimatorComponent ekfComponent();
 
 }  // namespace ft

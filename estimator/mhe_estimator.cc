@@ -5,12 +5,14 @@
 namespace ft {
 
 MheEstimator::MheEstimator(const KinematicModel& model, const MheOptions& options,
-                           bool fixed_params)
+                           bool fixed_params, const TerrainCompensationOptions& terrain)
     : model_(model),
       options_(options),
       mhe_(model, options, fixed_params),
       course_(options.startup),
-      buffer_(options.horizon + 1) {}
+      buffer_(options.horizon + 1),
+      terrain_(terrain),
+      correction_(options.horizon + 1, Eigen::Vector2d::Zero()) {}
 
 Estimate MheEstimator::standing(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
@@ -33,14 +35,16 @@ void MheEstimator::startWindow() {
   const Measurement& y0 = buffer_[first];
   const double beta = course_.heading_rad();
   AugVec z0;
-  z0 << rearAxleFromAntenna(y0.gps_W_m, beta, model_.antenna_offset_m()), beta, y0.delta_rad, 1.0,
-      1.0;
+  z0 << rearAxleFromAntenna(TerrainCompensation::apply(y0.gps_W_m, correction_[first], beta), beta,
+                            model_.antenna_offset_m()),
+      beta, y0.delta_rad, 1.0, 1.0;
   const MatZZ P0_root = options_.prior_sigma.cwiseInverse().asDiagonal();
   mhe_.start(z0, z0, P0_root);
   for (int k = first;; k = (k + 1) % size) {
     const Measurement& y = buffer_[k];
     if (k != first) mhe_.prepare(ControlVec(y.u1_mps, y.u2_radps));
-    mhe_.feedback(Vec3(y.gps_W_m.x(), y.gps_W_m.y(), y.delta_rad), y.gps_valid,
+    const Eigen::Vector2d fix = TerrainCompensation::apply(y.gps_W_m, correction_[k], beta);
+    mhe_.feedback(Vec3(fix.x(), fix.y(), y.delta_rad), y.gps_valid,
                   ControlVec(y.u1_mps, y.u2_radps));
     if ((k + 1) % size == head_) break;
   }
@@ -48,14 +52,17 @@ void MheEstimator::startWindow() {
 }
 
 Estimate MheEstimator::estimate(const Measurement& y) {
+  const Eigen::Vector2d c_B = terrain_.update(y, last_kappa_ * y.u1_mps);
   if (!started_) {
     buffer_[head_] = y;
+    correction_[head_] = c_B;
     head_ = (head_ + 1) % static_cast<int>(buffer_.size());
     buffered_ = std::min(buffered_ + 1, static_cast<int>(buffer_.size()));
     if (!course_.add(y)) return standing(y);
     startWindow();
   } else {
-    mhe_.feedback(Vec3(y.gps_W_m.x(), y.gps_W_m.y(), y.delta_rad), y.gps_valid,
+    const Eigen::Vector2d fix = TerrainCompensation::apply(y.gps_W_m, c_B, last_beta_rad_);
+    mhe_.feedback(Vec3(fix.x(), fix.y(), y.delta_rad), y.gps_valid,
                   ControlVec(y.u1_mps, y.u2_radps));
   }
   const MheStats& s = mhe_.stats();
@@ -65,6 +72,8 @@ Estimate MheEstimator::estimate(const Measurement& y) {
   e.p = z.tail<kNp>();
   e.u1_hat_mps = mhe_.latestInput()(Ix::u1);
   e.valid = true;
+  last_beta_rad_ = e.x(Ix::beta);
+  last_kappa_ = e.p(Ix::p_kappa);
   health_.qp_status = static_cast<int>(s.qp_status);
   health_.qp_iterations = s.qp_iterations;
   health_.chi2 = s.chi2;
@@ -132,8 +141,10 @@ EstimatorComponent mheComponent() {
     integer("mhe.max_qp_iterations", 50, closed(1, 10000), "iteration limit of the MHE's QP solver in one sample"),
   };
   // clang-format on
+  for (KeySpec& k : terrainCompensationKeys()) c.keys.push_back(std::move(k));
   c.make = [](const ScenarioReader& sc, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
-    return std::make_unique<MheEstimator>(ctx.model, mheOptionsFrom(sc), ctx.fixed_params);
+    return std::make_unique<MheEstimator>(ctx.model, mheOptionsFrom(sc), ctx.fixed_params,
+                                          terrainCompensationOptionsFrom(sc));
   };
   return c;
 }

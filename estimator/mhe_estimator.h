@@ -13,13 +13,15 @@
 #include "estimator/course_initializer.h"
 #include "estimator/estimator_registry.h"
 #include "estimator/mhe.h"
+#include "estimator/terrain_compensation.h"
 
 namespace ft {
 
 class MheEstimator final : public Estimator {
  public:
   /// @param fixed_params kappa = mu = 1 fixed (the no-adaptation ablation).
-  MheEstimator(const KinematicModel& model, const MheOptions& options, bool fixed_params);
+  MheEstimator(const KinematicModel& model, const MheOptions& options, bool fixed_params,
+               const TerrainCompensationOptions& terrain = TerrainCompensationOptions{});
 
   std::string name() const override { return "mhe"; }
   Estimate estimate(const Measurement& y) override;
@@ -42,6 +44,10 @@ class MheEstimator final : public Estimator {
   Mhe mhe_;
   CourseInitializer course_;
   std::vector<Measurement> buffer_;  // ring of the last M + 1 samples before the start
+  TerrainCompensation terrain_;
+  std::vector<Eigen::Vector2d> correction_;  // the terrain correction c_B of each buffered sample
+  double last_beta_rad_ = 0.0;  // heading and kappa of the last estimate, for the correction
+  double last_kappa_ = 1.0;
   int buffered_ = 0;
   int head_ = 0;  // slot of the next sample
   bool started_ = false;

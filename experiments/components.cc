@@ -1,6 +1,7 @@
 #include "experiments/components.h"
 
 #include "controller/controller_registry.h"
+#include "controller/implement_lift.h"
 #include "controller/reference_registry.h"
 #include "estimator/estimator_registry.h"
 #include "terrain/terrain.h"
@@ -45,6 +46,9 @@ LoopComponents::LoopComponents(const Scenario& sc)
   controller = controllerRegistry()
                    .get(controller_name, "controller")
                    .make(sc, ControllerContext{model, reference, fixed_params});
+  if (sc.getBool("implement.raise_in_headlands")) {
+    controller = std::make_unique<ImplementLift>(std::move(controller), reference);
+  }
 }
 
 }  // namespace ft

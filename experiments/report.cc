@@ -41,9 +41,9 @@ std::string timingTable(const nlohmann::ordered_json& timing) {
 std::string runReport(const Scenario& sc, const RunResult& r) {
   const RunMetrics& m = r.metrics;
   std::string s;
-  s += "fieldtrack run: plant " + sc.getString("plant") + ", estimator " + r.estimator_name +
-       ", controller " + r.controller_name + ", soil " + sc.getString("soil") + ", seed " +
-       sc.text("seed") + "\n";
+  s += "fieldtrack run: stack " + sc.getString("stack") + ", plant " + sc.getString("plant") +
+       ", estimator " + r.estimator_name + ", controller " + r.controller_name + ", soil " +
+       sc.getString("soil") + ", seed " + sc.text("seed") + "\n";
   s += fmt("  %.1f s simulated in %.3f s wall (%.0fx real time), %.0f samples\n", r.duration_s,
            r.wall_s, r.realtime_factor, static_cast<double>(r.recorder.samples().size()));
   const nlohmann::ordered_json summary = summaryJson(sc, r);

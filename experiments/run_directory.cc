@@ -189,6 +189,7 @@ Json summaryJson(const Scenario& sc, const RunResult& r) {
   j["fieldtrack_version"] = versionString();
   j["scenario"] = sc.toJson();
   j["seed"] = sc.getInt("seed");
+  j["stack"] = sc.getString("stack");
   j["plant"] = sc.getString("plant");
   j["estimator"] = r.estimator_name;
   j["controller"] = r.controller_name;

@@ -591,8 +591,12 @@ void Scenario::mergeYamlFile(const std::string& path) {
   const std::string base_dir = fs::absolute(path, ec).parent_path().string();
   Scenario next = *this;
   if (request.preset) next.applyPresetAt(*request.preset, request.preset_where);
+  // The stack's layer goes under the file's own keys, whatever their order in the file.
+  const std::optional<std::size_t> stack = keyIndex("stack");
   for (const Assignment& a : request.assignments)
-    next.setFromText(a.index, a.text, a.where, base_dir);
+    if (a.index == stack) next.setFromText(a.index, a.text, a.where, base_dir);
+  for (const Assignment& a : request.assignments)
+    if (a.index != stack) next.setFromText(a.index, a.text, a.where, base_dir);
   *this = std::move(next);
 }
 
@@ -617,6 +621,24 @@ void Scenario::setFromText(std::size_t index, const std::string& text, const std
     throw std::logic_error("Scenario: made before a plug-in registered components; make it anew");
   }
   values_[index] = parseValue(scenarioKeys()[index], text, where, base_dir);
+  if (scenarioKeys()[index].name == "stack") applyStack(std::get<std::string>(values_[index]));
+}
+
+void Scenario::applyStack(const std::string& name) {
+  const std::vector<Preset>& stacks = scenarioStacks();
+  const auto stack =
+      std::find_if(stacks.begin(), stacks.end(), [&](const Preset& p) { return p.name == name; });
+  // The key's choices are the stacks' names, so an unknown one never gets here.
+  if (stack == stacks.end()) throw std::logic_error("no layer for stack '" + name + "'");
+  for (const auto& [key, value] : stack->overrides) {
+    const std::optional<std::size_t> index = keyIndex(key);
+    if (!index) throw std::logic_error("stack '" + name + "' sets unknown key '" + key + "'");
+    try {
+      values_[*index] = parseValue(scenarioKeys()[*index], value, "stack " + quoted(name), "");
+    } catch (const ScenarioError& e) {
+      throw std::logic_error(std::string("scenario stacks: ") + e.what());
+    }
+  }
 }
 
 const Scenario::Value& Scenario::valueOf(const std::string& key, const char* getter,
@@ -743,6 +765,14 @@ std::string Scenario::keysTable() {
     for (const auto& [key, value] : p.overrides) sets.push_back(key + "=" + value);
     out += "  " + p.name + std::string(name_width - p.name.size() + 2, ' ') + p.doc +
            (sets.empty() ? "" : " (" + join(sets, " ") + ")") + "\n";
+  }
+  out += "\nStacks (--set stack=NAME, or `stack: NAME`; each sets its layer of keys):\n";
+  for (const Preset& p : scenarioStacks()) {
+    std::vector<std::string> sets;
+    for (const auto& [key, value] : p.overrides) sets.push_back(key + "=" + value);
+    out += "  " + p.name +
+           std::string(name_width > p.name.size() ? name_width - p.name.size() + 2 : 2, ' ') +
+           p.doc + " (" + join(sets, " ") + ")\n";
   }
   return out;
 }

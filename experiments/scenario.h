@@ -9,7 +9,10 @@
 // only place degrees exist; getRadians() converts those once, where they enter.
 //
 // Precedence, lowest first: the registry defaults (= the `paper` preset), a preset, a scenario
-// file (its own `preset: NAME` applied before its keys), then each `--set` in order.
+// file (its own `preset: NAME`, then its `stack: NAME`, applied before its keys), then each
+// `--set` in order. Setting `stack` anywhere applies that stack's layer of overrides at that
+// point (scenarioStacks()), like a preset: what was set before it is overridden, what comes after
+// it overrides the layer.
 
 #include <nlohmann/json.hpp>
 
@@ -54,6 +57,11 @@ struct Preset {
 
 /// The presets: paper (the defaults), dry, mud, hard.
 const std::vector<Preset>& scenarioPresets();
+
+/// The stacks, values of the key `stack`: the layer of overrides each applies when `stack` is
+/// set (docs/design.md, section 10). `paper` puts every key another stack sets back to its
+/// registry default; no stack sets a key a preset sets, so a preset and a stack compose.
+const std::vector<Preset>& scenarioStacks();
 
 /// A value for every key of the registry. A mutating call that throws leaves the scenario as it
 /// was. Getting an unknown key or with the wrong type is a programming error: std::logic_error,
@@ -104,6 +112,8 @@ class Scenario final : public ScenarioReader {
   const Value& valueOf(const std::string& key, const char* getter,
                        std::initializer_list<KeyType> types) const;
   void applyPresetAt(const std::string& name, const std::string& where);
+  /// Overrides the keys of the stack `name`'s layer (a valid stack name).
+  void applyStack(const std::string& name);
   /// Parses `text` for registry entry `index`; relative kPath values resolve against `base_dir`
   /// ("" = the working folder).
   void setFromText(std::size_t index, const std::string& text, const std::string& where,

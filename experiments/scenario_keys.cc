@@ -24,6 +24,7 @@ using namespace keys;
 std::vector<KeySpec> loopKeys() {
   // clang-format off
   return {
+    choice("stack", {"paper", "fieldtrack"}, "paper", "estimation and control stack: the paper's, or fieldtrack's beyond it; setting it applies the stack's layer of keys (`fieldtrack keys` lists them)"),
     choice("plant", plantRegistry().names(), "bullet", "simulated tractor (`fieldtrack components` describes each)"),
     choice("estimator", estimatorRegistry().names(), "mhe", "state and slip estimator (`fieldtrack components` describes each)"),
     choice("controller", controllerRegistry().names(), "nmpc", "path-tracking controller (`fieldtrack components` describes each)"),
@@ -43,6 +44,7 @@ std::vector<KeySpec> loopKeys() {
     real("start.heading_error_deg", "deg", 20.0, closed(-180, 180), "initial heading error to the reference's direction, positive counter-clockwise"),
 
     real("vehicle.wheelbase_m", "m", 1.4, closed(0.5, 5), "wheelbase l of Eq. 1 (the paper's New Holland TZ25DA)"),
+    flag("implement.raise_in_headlands", false, "the implement is lifted (no draft) while the reference is in a headland turn, as farmers do (on in stack=fieldtrack)"),
 
     real("nmpc.steer_rate_max_degps", "deg/s", 35.0, closed(1, 180), "bound on the steering rate |u2| (every controller)"),
     real("nmpc.steer_angle_max_deg", "deg", 35.0, closed(1, 89), "soft bound on the steering angle |δ| (every controller)"),
@@ -193,6 +195,36 @@ const std::vector<Preset>& scenarioPresets() {
        {{"plant", "kinematic"}, {"mhe.param_damping", "100"}}},
   };
   return presets;
+}
+
+namespace {
+
+/// What stack=fieldtrack sets beyond the paper (docs/design.md, section 10; docs/results.md
+/// measures each lever).
+const std::vector<std::pair<std::string, std::string>>& fieldtrackLayer() {
+  static const std::vector<std::pair<std::string, std::string>> layer = {
+      {"terrain_compensation.enabled", "true"},
+  };
+  return layer;
+}
+
+}  // namespace
+
+const std::vector<Preset>& scenarioStacks() {
+  static const std::vector<Preset> stacks = [] {
+    Preset paper{"paper", "the paper's model, weights, sensors and estimator (the defaults)", {}};
+    for (const auto& [key, value] : fieldtrackLayer()) {
+      const KeySpec* spec = findScenarioKey(key);
+      if (!spec) throw std::logic_error("stack 'fieldtrack' sets unknown key '" + key + "'");
+      paper.overrides.emplace_back(key, spec->default_value);
+    }
+    return std::vector<Preset>{
+        paper,
+        {"fieldtrack", "terrain compensation and the levers docs/results.md measured to help",
+         fieldtrackLayer()},
+    };
+  }();
+  return stacks;
 }
 
 }  // namespace ft

@@ -8,6 +8,7 @@ add_library(ft_vehicle
   driveline.cc
   front_axle_pivot.cc
   gps_sensor.cc
+  imu_sensor.cc
   implement.cc
   plant_registry.cc
   sensor_suite.cc

@@ -131,7 +131,8 @@ BulletTractor::BulletTractor(const TractorOptions& options, const Terrain& terra
              options.pivot_stop_rad),
       driveline_(options.driveline, options.front.radius_m, options.rear.radius_m),
       implement_(options.implement, geometry_.p_B_hitch),
-      sensors_(options.sensors, seed, "sensors.gps.core") {
+      sensors_(options.sensors, seed, "sensors.gps.core"),
+      imu_(options.imu, options.sensors.noise, seed) {
   load_n_ = geometry_.static_load_n;
   for (int k = 0; k < kSoilTypes; ++k) {
     tan_phi_[k] = std::tan(terrain.soilParams(static_cast<SoilType>(k)).friction_angle_rad);
@@ -161,7 +162,9 @@ BulletTractor::Wrench BulletTractor::synchronize(double dt_s) {
       driveline_.spins_radps(steps_, axle_torque_nm, actuation_.brake());
   Wrench wrench = tireWrench(omega_plus, pivot_W);
   const ChassisState& c = chassis_->state();
-  implement_.addDraft(terrain_, c.p_W, c.R_WB, c.v_W, c.w_W, wrench.force_W, wrench.torque_W);
+  if (!implement_raised_) {
+    implement_.addDraft(terrain_, c.p_W, c.R_WB, c.v_W, c.w_W, wrench.force_W, wrench.torque_W);
+  }
   return wrench;
 }
 
@@ -246,6 +249,20 @@ void BulletTractor::accumulate(double dt_s) {
   int_wheel_m_ += rearWheelSpeed_mps() * dt_s;
   int_delta_ += actuation_.steeringAngle_rad() * dt_s;
   int_t_ += dt_s;
+  // The IMU: body rate, and the mounting point's velocity change less gravity's, both in B at
+  // the end of the tick (rotation within a 1 ms tick is far below the sensors' noise).
+  const Eigen::Vector3d r_W = c.R_WB * (geometry_.p_B_rear_axle + options_.imu.p_RA_mount_B_m);
+  const Eigen::Vector3d v_imu = c.v_W + c.w_W.cross(r_W);
+  int_gyro_B_.noalias() += c.R_WB.transpose() * c.w_W * dt_s;
+  const Eigen::Vector3d dv_less_g =
+      v_imu - last_v_imu_W_ + Eigen::Vector3d(0.0, 0.0, options_.gravity_mps2 * dt_s);
+  int_force_B_.noalias() += c.R_WB.transpose() * dv_less_g;
+  last_v_imu_W_ = v_imu;
+}
+
+Eigen::Vector3d BulletTractor::imuMount_W() const {
+  const ChassisState& c = chassis_->state();
+  return c.p_W + c.R_WB * (geometry_.p_B_rear_axle + options_.imu.p_RA_mount_B_m);
 }
 
 Eigen::Vector3d BulletTractor::rearAxleCentre_W() const {
@@ -310,7 +327,17 @@ Measurement BulletTractor::sample() {
   sensed.steer_angle_rad = delta;
   sensed.wheel_speed_mps = truth_.u1_mps;
   sensed.steer_rate_radps = truth_.u2_radps;
-  const Measurement y = sensors_.measure(sensed, t_s_, t_s_ - last_sample_t_s_);
+  Measurement y = sensors_.measure(sensed, t_s_, t_s_ - last_sample_t_s_);
+  ImuTruth imu;
+  if (t_int > 0.0) {
+    imu.rate_B_radps = int_gyro_B_ / t_int;
+    imu.force_B_mps2 = int_force_B_ / t_int;
+  } else {
+    imu.force_B_mps2 = c.R_WB.transpose() * Eigen::Vector3d(0.0, 0.0, o.gravity_mps2);
+  }
+  imu_.measure(imu, t_s_, t_int, y);
+  int_gyro_B_.setZero();
+  int_force_B_.setZero();
 
   last_sample_t_s_ = t_s_;
   last_delta_rad_ = delta;

@@ -50,7 +50,10 @@ class BulletTractor final : public Plant {
   BulletTractor(const BulletTractor&) = delete;
   BulletTractor& operator=(const BulletTractor&) = delete;
 
-  void actuate(const Command& cmd) override { actuation_.tick(cmd, rearWheelSpeed_mps()); }
+  void actuate(const Command& cmd) override {
+    actuation_.tick(cmd, rearWheelSpeed_mps());
+    implement_raised_ = cmd.implement_raised;
+  }
   void step(double dt_s) override;
   Measurement sample() override;
   Truth truth() const override { return truth_; }
@@ -72,6 +75,8 @@ class BulletTractor final : public Plant {
   double frontPivot_rad() const { return pivot_.angle_rad(); }
   /// Lowest corner of the chassis box above the terrain below it [m] (< 0: inside the ground).
   double chassisClearance_m() const { return chassis_->clearance_m(); }
+  /// The IMU's mounting point in W [m].
+  Eigen::Vector3d imuMount_W() const;
   /// Static rolling radius of the rear wheels, the wheel-speed sensor's [m].
   double sensorRollingRadius_m() const { return geometry_.sensor_radius_m; }
 
@@ -106,6 +111,7 @@ class BulletTractor final : public Plant {
   Driveline driveline_;
   Implement implement_;
   SensorSuite sensors_;
+  ImuSensor imu_;
 
   std::array<WheelState, 4> wheels_{};
   // Workspace of one tick, kept between ticks only so that it is not built anew on every tick.
@@ -114,9 +120,14 @@ class BulletTractor final : public Plant {
   std::array<double, 4> load_n_{}, deflection_m_{};
 
   double t_s_ = 0.0;
+  bool implement_raised_ = false;  // the command in force lifts the implement (no draft)
   // Interval statistics since the last sample.
   double int_t_ = 0.0, int_along_m_ = 0.0, int_wheel_m_ = 0.0, int_delta_ = 0.0;
   double last_sample_t_s_ = 0.0, last_delta_rad_ = 0.0, last_heading_rad_ = 0.0;
+  // The IMU's integrals since the last sample: angle increment in B [rad], velocity increment
+  // less gravity in B [m/s]; and the mounting point's velocity at the last tick [m/s].
+  Eigen::Vector3d int_gyro_B_ = Eigen::Vector3d::Zero(), int_force_B_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_v_imu_W_ = Eigen::Vector3d::Zero();
   Truth truth_;
 };
 

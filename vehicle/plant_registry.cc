@@ -103,6 +103,22 @@ PlantComponent bulletComponent() {
     real("steering.gain", "", 0.95, closed(0.5, 1.5), "Bullet tractor: realized / commanded steering rate of the servo (gain error)"),
     real("steering.lag_s", "s", 0.08, closed(0.001, 1), "Bullet tractor: first-order lag of the steering servo"),
     real("steering.stop_deg", "deg", 40.0, closed(35, 60), "Bullet tractor: mechanical steering stop, beyond the controller's bound"),
+
+    real("sensors.imu.mount_x_m", "m", 0.0, closed(-3, 3), "Bullet tractor: IMU mounting point ahead of the rear-axle centre (vehicle frame)"),
+    real("sensors.imu.mount_y_m", "m", 0.0, closed(-2, 2), "Bullet tractor: IMU mounting point left of the rear-axle centre"),
+    real("sensors.imu.mount_z_m", "m", 0.5, closed(-1, 3), "Bullet tractor: IMU mounting point above the rear-axle centre (under the seat)"),
+    real("sensors.gyro.noise_density", "rad/s/sqrt(Hz)", 3e-4, closed(0, 1), "Bullet tractor: gyro white-noise density; the mean over Ts has σ = density / sqrt(Ts)"),
+    real("sensors.gyro.bias_walk", "rad/s/sqrt(s)", 2e-5, closed(0, 1), "Bullet tractor: gyro bias instability, a random walk of this density"),
+    real("sensors.gyro.bias_radps", "rad/s", 0.0, closed(-1, 1), "fault: offset of the gyro, added to each axis' reading"),
+    real("sensors.gyro.scale", "", 1.0, closed(0, 10), "fault: scale error of the gyro, on each axis"),
+    real("sensors.gyro.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the gyro's readings freeze from here; negative = never"),
+    real("sensors.gyro.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the gyro stays stuck"),
+    real("sensors.accel.noise_density", "m/s^2/sqrt(Hz)", 2e-3, closed(0, 10), "Bullet tractor: accelerometer white-noise density; the mean over Ts has σ = density / sqrt(Ts)"),
+    real("sensors.accel.bias_walk", "m/s^2/sqrt(s)", 2e-4, closed(0, 10), "Bullet tractor: accelerometer bias instability, a random walk of this density"),
+    real("sensors.accel.bias_mps2", "m/s^2", 0.0, closed(-10, 10), "fault: offset of the accelerometer, added to each axis' reading"),
+    real("sensors.accel.scale", "", 1.0, closed(0, 10), "fault: scale error of the accelerometer, on each axis"),
+    real("sensors.accel.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the accelerometer's readings freeze from here; negative = never"),
+    real("sensors.accel.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the accelerometer stays stuck"),
   };
   // clang-format on
   c.make = [](const ScenarioReader& sc, const PlantContext& ctx) -> std::unique_ptr<Plant> {
@@ -178,6 +194,15 @@ TractorOptions tractorOptionsFrom(const ScenarioReader& sc) {
   o.antenna_offset_m = sc.getDouble("sensors.gps.antenna_offset_m");
   o.antenna_height_m = sc.getDouble("sensors.gps.antenna_height_m");
   sensorsFrom(sc, o.sensors);
+  o.imu.p_RA_mount_B_m =
+      Eigen::Vector3d(sc.getDouble("sensors.imu.mount_x_m"), sc.getDouble("sensors.imu.mount_y_m"),
+                      sc.getDouble("sensors.imu.mount_z_m"));
+  o.imu.gyro.noise_density = sc.getDouble("sensors.gyro.noise_density");
+  o.imu.gyro.bias_walk = sc.getDouble("sensors.gyro.bias_walk");
+  o.imu.gyro.fault = sensorFaultFrom(sc, "gyro", "bias_radps");
+  o.imu.accel.noise_density = sc.getDouble("sensors.accel.noise_density");
+  o.imu.accel.bias_walk = sc.getDouble("sensors.accel.bias_walk");
+  o.imu.accel.fault = sensorFaultFrom(sc, "accel", "bias_mps2");
   GpsErrorOptions& g = o.sensors.gps;
   g.tail_probability = sc.getDouble("sensors.gps.tail_probability");
   g.tail_scale = sc.getDouble("sensors.gps.tail_scale");

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "terrain/terrain_collision.h"
+#include "vehicle/imu_sensor.h"
 #include "vehicle/sensor_suite.h"
 
 namespace ft {
@@ -115,6 +116,7 @@ struct TractorOptions {
   double antenna_offset_m = 0.4;  ///< GPS antenna behind the rear axle [m] (the paper's)
   double antenna_height_m = 2.0;  ///< GPS antenna above the ground at rest [m]
   SensorSuiteOptions sensors;     ///< the sensors' noise and faults (the paper's, Sec. 5)
+  ImuOptions imu;                 ///< the IMU's mounting point, noise and faults
   // Contact and slip numerics.
   int contact_samples = 7;                    ///< terrain samples along the contact arc [-], >= 1
   double contact_arc_half_angle_rad = 0.45;   ///< arc sampled, each side of the nadir [rad]

@@ -24,6 +24,8 @@ ft_add_test(closed_loop_mhe_test SOURCES closed_loop_mhe_test.cc LIBS ft_experim
             LABELS accuracy)
 ft_add_test(closed_loop_bullet_test SOURCES closed_loop_bullet_test.cc LIBS ft_experiments
             LABELS accuracy)
+ft_add_test(closed_loop_fieldtrack_test SOURCES closed_loop_fieldtrack_test.cc LIBS ft_experiments
+            LABELS accuracy)
 ft_add_test(loop_allocation_test SOURCES loop_allocation_test.cc LIBS ft_experiments)
 
 # Run-time plug-ins (experiments/plugin.h): one that loads, one built against another version, one

@@ -228,6 +228,71 @@ TEST(Scenario, PresetsDifferFromPaperOnlyInTheirOverrides) {
   EXPECT_EQ(Scenario::fromPreset("hard").getString("soil"), "hard");
 }
 
+// ---- Stacks ------------------------------------------------------------------------------------
+
+// Setting `stack` applies its layer at that point: fieldtrack changes exactly its layer's keys,
+// a later --set overrides the layer, and stack=paper puts the layer's keys back to the defaults.
+TEST(Scenario, StackAppliesItsLayerWhereItIsSet) {
+  const Scenario d = Scenario::defaults();
+  EXPECT_EQ(d.getString("stack"), "paper");
+  Scenario s = Scenario::defaults();
+  s.set("stack=fieldtrack");
+  const Preset& layer = scenarioStacks()[1];
+  ASSERT_EQ(layer.name, "fieldtrack");
+  std::set<std::string> changed, expected{"stack"};
+  for (const KeySpec& k : scenarioKeys()) {
+    if (s.text(k.name) != d.text(k.name)) changed.insert(k.name);
+  }
+  for (const auto& [key, value] : layer.overrides) {
+    expected.insert(key);
+    EXPECT_EQ(s.text(key), value);
+  }
+  EXPECT_EQ(changed, expected);
+  EXPECT_TRUE(s.getBool("terrain_compensation.enabled"));
+
+  s.set("terrain_compensation.enabled=false");  // after the layer: overrides it
+  EXPECT_FALSE(s.getBool("terrain_compensation.enabled"));
+  Scenario before = Scenario::defaults();
+  before.set("terrain_compensation.enabled=false");
+  before.set("stack=fieldtrack");  // before the layer: overridden by it
+  EXPECT_TRUE(before.getBool("terrain_compensation.enabled"));
+
+  s.set("stack=paper");
+  EXPECT_EQ(s.toYaml("t"), d.toYaml("t"));
+}
+
+// A stack composes with a preset: no stack sets a key that a preset sets.
+TEST(Scenario, StacksAndPresetsSetDisjointKeys) {
+  std::set<std::string> preset_keys;
+  for (const Preset& p : scenarioPresets())
+    for (const auto& kv : p.overrides) preset_keys.insert(kv.first);
+  for (const Preset& st : scenarioStacks())
+    for (const auto& kv : st.overrides) EXPECT_EQ(preset_keys.count(kv.first), 0u) << kv.first;
+  Scenario mud = Scenario::fromPreset("mud");
+  mud.set("stack=fieldtrack");
+  EXPECT_EQ(mud.getString("soil"), "mud");
+  EXPECT_TRUE(mud.getBool("vehicle.four_wheel_drive"));
+}
+
+// A file's `stack:` goes under its other keys wherever it stands, so the resolved scenario a run
+// writes replays it even where it overrode the layer.
+TEST_F(ScenarioFiles, FileStackIsAppliedBeforeTheFileKeysAndRoundTrips) {
+  Scenario s = Scenario::defaults();
+  s.mergeYamlFile(write("a.yaml", "terrain_compensation:\n  enabled: false\nstack: fieldtrack\n"));
+  EXPECT_EQ(s.getString("stack"), "fieldtrack");
+  EXPECT_FALSE(s.getBool("terrain_compensation.enabled"));
+  for (const auto& [key, value] : scenarioStacks()[1].overrides) {
+    if (key != "terrain_compensation.enabled") {
+      EXPECT_EQ(s.text(key), value) << key;
+    }
+  }
+
+  const std::string yaml = s.toYaml("test");
+  Scenario loaded = Scenario::defaults();
+  loaded.mergeYamlFile(write("resolved.yaml", yaml));
+  EXPECT_EQ(loaded.toYaml("test"), yaml);
+}
+
 TEST_F(ScenarioFiles, EmptyFileAndEmptyValuesForTextKeysAreAccepted) {
   Scenario s = Scenario::defaults();
   s.mergeYamlFile(write("empty.yaml", "# nothing but a comment\n"));

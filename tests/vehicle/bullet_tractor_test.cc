@@ -480,5 +480,110 @@ TEST(BulletTractorTest, PivotingFrontAxleSharesItsLoadEvenlyOnBumps) {
   EXPECT_LT(front / n, 0.3 * rear / n);
 }
 
+// ---- The IMU (vehicle/imu_sensor.h) on the chassis -------------------------------------------
+
+constexpr double kG = 9.81;
+/// Specific force of a chassis at rest against its own rotation's gravity [m/s^2].
+constexpr double kRestForceTolerance = 2e-3;
+
+/// The mean IMU reading over the samples of [t0_s, t1_s] of a braked tractor at x0.
+struct ImuAtRest {
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero(), gyro = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+};
+
+ImuAtRest imuAtRest(const TerrainOptions& to, const StateVec& x0) {
+  const Terrain terrain(to);
+  BulletTractor plant(quietTractor(false), terrain, x0, 1);
+  ImuAtRest r;
+  int n = 0;
+  drive(
+      plant, 6.0, 0.001,
+      [](double) {
+        Command c;
+        c.brake = true;
+        return c;
+      },
+      [&](const Truth& t, const Measurement& y) {
+        if (t.t_s < 3.0 - 1e-9) return;
+        EXPECT_TRUE(y.imu_valid);
+        r.accel += y.accel_B_mps2;
+        r.gyro += y.gyro_B_radps;
+        ++n;
+      });
+  r.accel /= n;
+  r.gyro /= n;
+  r.R_WB = plant.rotation_WB();
+  return r;
+}
+
+// At rest on flat ground the accelerometer reads gravity, straight up in B, and the gyro zero.
+TEST(BulletTractorTest, ImuAtRestOnFlatGroundReadsGravityUp) {
+  const ImuAtRest r = imuAtRest(field(SoilType::kHard, 0.0), StateVec(0.0, 0.0, 0.3, 0.0));
+  std::printf("flat: accel %.5f %.5f %.5f gyro %.2e\n", r.accel.x(), r.accel.y(), r.accel.z(),
+              r.gyro.norm());
+  EXPECT_NEAR(r.accel.x(), 0.0, 0.01);
+  EXPECT_NEAR(r.accel.y(), 0.0, 0.01);
+  EXPECT_NEAR(r.accel.z(), kG, 0.01);
+  EXPECT_LT(r.gyro.norm(), 1e-3);
+}
+
+// On a 10 % plane the accelerometer reads the tilt: facing uphill (east) g sin(theta) forward,
+// facing north (the left side downhill) -g sin(theta) sideways, theta = atan(0.1); and at rest
+// it reads R_WB' (0, 0, g) of the chassis' own rotation.
+TEST(BulletTractorTest, ImuOnAnInclinedPlaneReadsTheTilt) {
+  TerrainOptions to = field(SoilType::kDryGrass, 0.0);
+  to.slope = 0.1;
+  const double along = kG * std::sin(std::atan(0.1));
+  const ImuAtRest up = imuAtRest(to, StateVec(0.0, 0.0, 0.0, 0.0));
+  const ImuAtRest side = imuAtRest(to, StateVec(0.0, 0.0, M_PI / 2, 0.0));
+  std::printf("uphill: accel %.4f %.4f %.4f; north: %.4f %.4f %.4f (g sin %.4f)\n", up.accel.x(),
+              up.accel.y(), up.accel.z(), side.accel.x(), side.accel.y(), side.accel.z(), along);
+  // The load the slope moves onto the downhill tires deflects them and tilts the chassis further
+  // than the plane: across the 0.95 m rear track, m g h sin(alpha) / track at 120 kN/m gives
+  // 0.3 deg (measured 0.36 deg; along the 1.4 m wheelbase 0.15 deg); allowed up to 0.5 deg.
+  const double tilt_tolerance = kG * std::sin(0.5 * kDeg);
+  EXPECT_NEAR(up.accel.x(), along, tilt_tolerance);
+  EXPECT_NEAR(up.accel.y(), 0.0, tilt_tolerance);
+  EXPECT_NEAR(side.accel.x(), 0.0, tilt_tolerance);
+  EXPECT_NEAR(side.accel.y(), -along, tilt_tolerance);
+  for (const ImuAtRest* r : {&up, &side}) {
+    const Eigen::Vector3d g_B = r->R_WB.transpose() * Eigen::Vector3d(0.0, 0.0, kG);
+    EXPECT_LT((r->accel - g_B).norm(), kRestForceTolerance);
+  }
+}
+
+// A steady turn on hard, flat ground: the gyro's z axis reads the yaw rate, the heading's change
+// over each sample interval, and its x, y axes nothing.
+TEST(BulletTractorTest, ImuGyroReadsTheYawRateOfASteadyTurn) {
+  const Terrain terrain(field(SoilType::kHard, 0.0));
+  BulletTractor plant(quietTractor(false), terrain, StateVec(0.0, 0.0, 0.0, 20.0 * kDeg), 1);
+  double last_heading = 0.0, worst = 0.0, rate_sum = 0.0, xy_worst = 0.0;
+  int n = 0;
+  drive(
+      plant, 12.0, 0.001,
+      [](double) {
+        Command c;
+        c.u1_mps = 1.0;
+        return c;
+      },
+      [&](const Truth& t, const Measurement& y) {
+        if (t.t_s > 6.0 - 1e-9) {
+          const double yaw_rate = (t.x(Ix::beta) - last_heading) / kSamplePeriod;
+          worst = std::max(worst, std::abs(y.gyro_B_radps.z() - yaw_rate));
+          xy_worst = std::max(xy_worst, y.gyro_B_radps.head<2>().norm());
+          rate_sum += yaw_rate;
+          ++n;
+        }
+        last_heading = t.x(Ix::beta);
+      });
+  const double rate = rate_sum / n;
+  std::printf("yaw rate %.5f rad/s, worst gyro error %.2e, worst |w_xy| %.2e\n", rate, worst,
+              xy_worst);
+  EXPECT_GT(rate, 0.1);
+  EXPECT_LT(worst, 0.01 * rate);
+  EXPECT_LT(xy_worst, 0.01 * rate);
+}
+
 }  // namespace
 }  // namespace ft

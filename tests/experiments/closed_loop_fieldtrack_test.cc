@@ -1,0 +1,140 @@
+// Closed-loop accuracy statements on the physical tractor for stack=fieldtrack, each one a
+// measurement of docs/results.md ("stack=fieldtrack") asserted with a margin: terrain
+// compensation on the cross slope, and the stack against the paper's on the paper field.
+// Statements over seeds or over every strip of a run, never one number of one run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "experiments/run.h"
+
+namespace ft {
+namespace {
+
+Scenario scenario(const std::string& stack, int seed,
+                  const std::vector<std::pair<std::string, std::string>>& set = {}) {
+  Scenario sc = Scenario::defaults();
+  sc.set("plant", "bullet", "test");
+  sc.set("seed", std::to_string(seed), "test");
+  sc.set("stack", stack, "test");
+  for (const auto& [key, value] : set) sc.set(key, value, "test");
+  return sc;
+}
+
+/// The signed lateral offset (+ left) of the true rear axle, averaged over each strip.
+std::vector<double> stripOffsets(const RunMetrics& m) {
+  std::vector<double> means;
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k <= m.derived.size(); ++k) {
+    const bool strip = k < m.derived.size() && m.derived[k].segment == Segment::kStrip;
+    if (strip) {
+      sum += m.derived[k].lateral_true_m;
+      ++n;
+    } else if (n > 0) {
+      means.push_back(sum / n);
+      sum = 0.0;
+      n = 0;
+    }
+  }
+  return means;
+}
+
+double worstAbs(const std::vector<double>& v) {
+  double w = 0.0;
+  for (double x : v) w = std::max(w, std::abs(x));
+  return w;
+}
+
+std::string list(const std::vector<double>& v) {
+  std::string s;
+  char buf[32];
+  for (double x : v) {
+    std::snprintf(buf, sizeof buf, " %+.3f", x);
+    s += buf;
+  }
+  return s;
+}
+
+constexpr int kSeeds = 8;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Per strip, the mean of an estimate's east error (est_x - true_x): on the paper pattern's
+/// north-south strips, its lateral error.
+std::vector<double> stripEstimateErrors(const RunResult& r) {
+  std::vector<double> means;
+  double sum = 0.0;
+  int n = 0;
+  const auto& samples = r.recorder.samples();
+  for (std::size_t k = 0; k <= samples.size(); ++k) {
+    const bool strip = k < samples.size() && r.metrics.derived[k].segment == Segment::kStrip;
+    if (strip) {
+      sum += samples[k].estimate.x(Ix::x) - samples[k].truth.x(Ix::x);
+      ++n;
+    } else if (n > 0) {
+      means.push_back(sum / n);
+      sum = 0.0;
+      n = 0;
+    }
+  }
+  return means;
+}
+
+// Terrain compensation on the paper field: the fieldtrack stack (the paper's plus the
+// compensation) is better on the strips than the paper's on at least 7 of 8 seeds (20 of 20 in
+// docs/results.md), and its median strip mean is at most 0.15 m (measured 0.133 m over 20).
+TEST(ClosedLoopFieldtrackTest, TerrainCompensationBeatsThePaperStackOnTheStrips) {
+  std::vector<double> paper, fieldtrack;
+  int better = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    paper.push_back(runScenario(scenario("paper", seed)).metrics.time_error_true.strips.mean);
+    fieldtrack.push_back(
+        runScenario(scenario("fieldtrack", seed)).metrics.time_error_true.strips.mean);
+    if (fieldtrack.back() < paper.back()) ++better;
+  }
+  std::printf("strips paper:%s\nstrips fieldtrack:%s\nmedians %.3f / %.3f m, better on %d\n",
+              list(paper).c_str(), list(fieldtrack).c_str(), median(paper), median(fieldtrack),
+              better);
+  EXPECT_GE(better, 7);
+  EXPECT_LE(median(fieldtrack), 0.15);
+}
+
+// The cross slope (terrain.slope = 0.10, strips on the contour, seed 3): the paper's estimate
+// sits h sin(phi) = 0.16 m downhill on every strip, the compensated one within 0.03 m (measured
+// 0.010 m); and with the lateral integral (0.3 /s) and the implement raised in the turns, every
+// strip's mean lateral offset is within the target's +-0.03 m (measured 0.021 m at worst).
+TEST(ClosedLoopFieldtrackTest, CrossSlopeEstimateAndStripsHoldTheContour) {
+  const std::vector<std::pair<std::string, std::string>> slope = {{"terrain.slope", "0.10"}};
+  const std::vector<double> paper = stripEstimateErrors(runScenario(scenario("paper", 3, slope)));
+  const std::vector<double> comp =
+      stripEstimateErrors(runScenario(scenario("fieldtrack", 3, slope)));
+  std::printf("est - true per strip, paper:%s\nfieldtrack:%s\n", list(paper).c_str(),
+              list(comp).c_str());
+  ASSERT_EQ(paper.size(), 4u);
+  ASSERT_EQ(comp.size(), 4u);
+  for (double e : paper) EXPECT_GT(std::abs(e), 0.12);
+  EXPECT_LT(worstAbs(comp), 0.03);
+
+  const RunResult held = runScenario(scenario(
+      "fieldtrack", 3,
+      {{"terrain.slope", "0.10"},
+       {"nmpc.lateral_integral_gain_1ps", "0.3"},
+       {"implement.raise_in_headlands", "true"}}));
+  const std::vector<double> offsets = stripOffsets(held.metrics);
+  std::printf("lateral offset per strip:%s\n", list(offsets).c_str());
+  ASSERT_EQ(offsets.size(), 4u);
+  EXPECT_LE(worstAbs(offsets), 0.03);
+}
+
+}  // namespace
+}  // namespace ft
