@@ -44,7 +44,7 @@ std::vector<KeySpec> loopKeys() {
     real("start.heading_error_deg", "deg", 20.0, closed(-180, 180), "initial heading error to the reference's direction, positive counter-clockwise"),
 
     real("vehicle.wheelbase_m", "m", 1.4, closed(0.5, 5), "wheelbase l of Eq. 1 (the paper's New Holland TZ25DA)"),
-    flag("implement.raise_in_headlands", false, "the implement is lifted (no draft) while the reference is in a headland turn, as farmers do (on in stack=fieldtrack)"),
+    flag("implement.raise_in_headlands", false, "the implement is lifted (no draft) while the reference is in a headland turn, as farmers do (off in both stacks: it pays on slopes only, docs/results.md)"),
 
     real("nmpc.steer_rate_max_degps", "deg/s", 35.0, closed(1, 180), "bound on the steering rate |u2| (every controller)"),
     real("nmpc.steer_angle_max_deg", "deg", 35.0, closed(1, 89), "soft bound on the steering angle |δ| (every controller)"),
@@ -220,7 +220,9 @@ const std::vector<Preset>& scenarioStacks() {
     }
     return std::vector<Preset>{
         paper,
-        {"fieldtrack", "terrain compensation and the levers docs/results.md measured to help",
+        {"fieldtrack",
+         "the paper's, with the IMU's terrain compensation of the GPS lever arm (docs/results.md "
+         "measures each lever)",
          fieldtrackLayer()},
     };
   }();

@@ -99,7 +99,9 @@ TEST(Registry, TuneSearchesTheGainsTheControllerRegisters) {
   EXPECT_EQ(tunedKeys("pure_pursuit"),
             (std::vector<std::string>{"tracker.steer_gain_1ps", "tracker.progress_gain_1ps",
                                       "tracker.lookahead_m", "tracker.lookahead_gain_s"}));
-  EXPECT_THROW(tunedKeys("nmpc"), ScenarioError);
+  // The NMPC's input weights against its position weights, x and y kept equal.
+  EXPECT_EQ(tunedKeys("nmpc"), (std::vector<std::string>{"nmpc.weight_u1", "nmpc.weight_u2"}));
+  EXPECT_THROW(tunedKeys("no_such_controller"), std::exception);
 }
 
 class FakeTruth final : public TruthSource {
