@@ -1,6 +1,7 @@
 #include "experiments/components.h"
 
 #include "controller/controller_registry.h"
+#include "controller/implement_lift.h"
 #include "controller/reference_registry.h"
 #include "estimator/estimator_registry.h"
 #include "estimator/measurement_guard.h"
@@ -47,6 +48,9 @@ LoopComponents::LoopComponents(const Scenario& sc)
   controller = controllerRegistry()
                    .get(controller_name, "controller")
                    .make(sc, ControllerContext{model, reference, fixed_params});
+  if (sc.getBool("implement.raise_in_headlands")) {
+    controller = std::make_unique<ImplementLift>(std::move(controller), reference);
+  }
 }
 
 }  // namespace ft
