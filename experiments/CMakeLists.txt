@@ -5,6 +5,7 @@ add_library(ft_experiments
   batch_summary.cc
   bench.cc
   bootstrap.cc
+  budget.cc
   components.cc
   metrics.cc
   plugin.cc

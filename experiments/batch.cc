@@ -519,7 +519,7 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
                 options.shard.c_str(), dir.c_str());
     return 0;
   }
-  writeOutputs(dir, plan);
+  if (options.write_outputs) writeOutputs(dir, plan);
   return 0;
 }
 

@@ -28,6 +28,9 @@ struct BatchOptions {
   std::string shard;              ///< "" or "I/N"
   std::string out_dir;
   std::vector<std::string> plugins;  ///< plug-ins every run loads (absolute paths)
+  /// false: the runs only, without batch.csv, batch_summary.json and the figures (a caller
+  /// that summarizes the runs itself, e.g. `fieldtrack budget`)
+  bool write_outputs = true;
 };
 
 /// Runs (or resumes) the batch of `base` into options.out_dir. Returns the exit status: 0 when

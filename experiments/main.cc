@@ -8,6 +8,7 @@
 
 #include "experiments/batch.h"
 #include "experiments/bench.h"
+#include "experiments/budget.h"
 #include "experiments/plugin.h"
 #include "experiments/report.h"
 #include "experiments/run.h"
@@ -232,6 +233,33 @@ int execute(BatchCommand& c) {
   return ft::runBatch(resolveScenario(c.scenario), c.options);
 }
 
+struct BudgetCommand {
+  CLI::App* app = nullptr;
+  ScenarioArgs scenario;
+  ft::BudgetOptions options;
+};
+
+void add(CLI::App& root, BudgetCommand& c) {
+  c.app = root.add_subcommand(
+      "budget",
+      "an error budget: paired runs on the same seeds, each removing one error source (bumps, "
+      "each sensor's noise, antenna sway, GPS dropouts, steering lag, wheel-speed loop, soil "
+      "patches, estimation), and all of them together");
+  addScenarioOptions(c.app, c.scenario);
+  c.options.seeds = 20;
+  c.app->add_option("--seeds", c.options.seeds, "seeds; every row runs on every seed")
+      ->check(CLI::Range(1, 100000));
+  c.app->add_option("--jobs", c.options.jobs, "runs at a time (default: the available cores)")
+      ->check(CLI::Range(1, 4096));
+  c.app->add_option("--out", c.options.out_dir, "budget directory to write (and resume)")
+      ->required();
+}
+
+int execute(BudgetCommand& c) {
+  for (const ft::LoadedPlugin& p : ft::loadedPlugins()) c.options.plugins.push_back(p.path);
+  return ft::runBudget(resolveScenario(c.scenario), c.options);
+}
+
 struct TuneCommand {
   CLI::App* app = nullptr;
   ScenarioArgs scenario;
@@ -266,6 +294,7 @@ struct Commands {
   ListCommand keys, components;
   DirCommand figures, video;
   BatchCommand batch;
+  BudgetCommand budget;
   TuneCommand tune;
 
   explicit Commands(CLI::App& root) {
@@ -274,6 +303,7 @@ struct Commands {
     add(root, keys, components);
     add(root, figures, video);
     add(root, batch);
+    add(root, budget);
     add(root, tune);
   }
 
@@ -281,7 +311,8 @@ struct Commands {
   void loadPlugins() const {
     for (const std::vector<std::string>* list :
          {&run.scenario.plugins, &bench.scenario.plugins, &tune.scenario.plugins,
-          &batch.scenario.plugins, &keys.plugins, &components.plugins, &video.plugins}) {
+          &batch.scenario.plugins, &budget.scenario.plugins, &keys.plugins, &components.plugins,
+          &video.plugins}) {
       for (const std::string& p : *list) ft::loadPlugin(p);
     }
   }
@@ -291,6 +322,7 @@ struct Commands {
     if (*bench.app) return ::execute(bench);
     if (*tune.app) return ::execute(tune);
     if (*batch.app) return ::execute(batch);
+    if (*budget.app) return ::execute(budget);
     if (*figures.app) return executeFigures(figures);
     if (*video.app) {
       makeVideo(video.dir, video.video);

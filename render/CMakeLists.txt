@@ -2,6 +2,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(ft_render
   batch_figures.cc
+  budget_figure.cc
   csv_table.cc
   figures.cc
   plot.cc

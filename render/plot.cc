@@ -426,7 +426,7 @@ void Axes::drawTicks(cairo_t* cr, const Scale& sx, const Scale& sy) const {
     }
   }
   double y_label_width = 0.0;
-  for (const double v : yt) {
+  for (const double v : y_tick_labels_ ? yt : std::vector<double>{}) {
     const std::string s = formatTick(v, y_log_ ? v : y_step);
     y_label_width = std::max(y_label_width, textWidth(cr, s));
     drawText(cr, left - kTickLength_pt - kTickLabelGap_pt, sy.toPoint(v), s, HAlign::kRight,

@@ -134,6 +134,8 @@ class Axes {
   /// A label such as "(a)" at the top-left corner, outside the plot area.
   void setPanelLabel(const std::string& s) { panel_label_ = s; }
   void setXTickLabels(bool show) { x_tick_labels_ = show; }
+  /// false: the y ticks without their numbers (a category axis labelled by free text).
+  void setYTickLabels(bool show) { y_tick_labels_ = show; }
   void setGrid(bool show) { grid_ = show; }
   void setLegend(LegendPlace place, int columns = 1) { legend_ = place, legend_columns_ = columns; }
   void setTickTarget(int x, int y) { x_tick_target_ = x, y_tick_target_ = y; }
@@ -201,7 +203,7 @@ class Axes {
   Rect area_;
   double x_lo_ = 0.0, x_hi_ = 1.0, y_lo_ = 0.0, y_hi_ = 1.0;
   bool x_fixed_ = false, y_fixed_ = false, x_log_ = false, y_log_ = false;
-  bool equal_aspect_ = false, x_tick_labels_ = true, grid_ = true;
+  bool equal_aspect_ = false, x_tick_labels_ = true, y_tick_labels_ = true, grid_ = true;
   double pad_fraction_ = 0.05;
   int x_tick_target_ = 6, y_tick_target_ = 5;
   std::string x_label_, y_label_, panel_label_;

@@ -26,6 +26,9 @@ class Actuation {
   /// Drive in neutral (no torque; the brake still works) or engaged again.
   void setDriveEngaged(bool engaged) { speed_.setEngaged(engaged); }
   bool brake() const { return speed_.brake(); }
+  bool driveEngaged() const { return speed_.engaged(); }
+  /// The wheel-speed command in force [m/s].
+  double speedCommand_mps() const { return speed_.command_mps(); }
   double steeringAngle_rad() const { return steering_.angle_rad(); }
 
  private:

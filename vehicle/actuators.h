@@ -26,6 +26,9 @@ class WheelSpeedActuator {
   double advance(double dt_s);
   double axleTorque() const { return pedal_ * options_.torque_max_nm; }
   bool brake() const { return brake_; }
+  /// The wheel-speed command in force [m/s].
+  double command_mps() const { return u1_mps_; }
+  bool engaged() const { return engaged_; }
   /// Drive disengaged (neutral): no torque, the integrator cleared.
   void setEngaged(bool engaged);
 

@@ -157,8 +157,13 @@ BulletTractor::Wrench BulletTractor::synchronize(double dt_s) {
     steps_[i].begin(tires_[i].tire(), options_.slip_speed_eps_mps, wheels_[i], contact_[i].wheel,
                     dt_s);
   }
+  const bool ideal = options_.driveline.ideal_speed_loop && actuation_.driveEngaged() &&
+                     !actuation_.brake();
+  // The wheel-speed sensor reads sensor_radius_m times the rear carrier's spin.
   const std::array<double, 4> omega_plus =
-      driveline_.spins_radps(steps_, axle_torque_nm, actuation_.brake());
+      ideal ? driveline_.spinsAtCarrierSpeed_radps(
+                  steps_, actuation_.speedCommand_mps() / geometry_.sensor_radius_m)
+            : driveline_.spins_radps(steps_, axle_torque_nm, actuation_.brake());
   Wrench wrench = tireWrench(omega_plus, pivot_W);
   const ChassisState& c = chassis_->state();
   implement_.addDraft(terrain_, c.p_W, c.R_WB, c.v_W, c.w_W, wrench.force_W, wrench.torque_W);

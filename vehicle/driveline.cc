@@ -31,6 +31,26 @@ std::array<double, 4> Driveline::spins_radps(const std::array<WheelStep, 4>& whe
   return omega_plus;
 }
 
+std::array<double, 4> Driveline::spinsAtCarrierSpeed_radps(const std::array<WheelStep, 4>& wheels,
+                                                           double rear_carrier_radps) const {
+  // Carrier omega_c = a + b T_axle (see the header): T_axle = (omega_c - a) / b, both wheels of
+  // the axle then at A_i + B_i T_axle / 2.
+  const auto axle = [&](int left, int right, double target_radps, std::array<double, 4>& out) {
+    const double a = 0.5 * (wheels[left].freeOmega() + wheels[right].freeOmega());
+    const double b = 0.25 * (wheels[left].torqueGain() + wheels[right].torqueGain());
+    const double torque_nm = (target_radps - a) / b;
+    for (int i : {left, right})
+      out[i] = wheels[i].freeOmega() + wheels[i].torqueGain() * 0.5 * torque_nm;
+  };
+  std::array<double, 4> omega_plus = {wheels[kFL].freeOmega(), wheels[kFR].freeOmega(), 0.0, 0.0};
+  axle(kRL, kRR, rear_carrier_radps, omega_plus);
+  if (four_wheel_drive_) {
+    const double n = (1.0 + front_lead_) * rear_radius_m_ / front_radius_m_;
+    axle(kFL, kFR, n * rear_carrier_radps, omega_plus);
+  }
+  return omega_plus;
+}
+
 std::array<double, 4> Driveline::fourWheelDrive(const std::array<WheelStep, 4>& wheels,
                                                 double axle_torque_nm) const {
   const double n = (1.0 + front_lead_) * rear_radius_m_ / front_radius_m_;

@@ -27,6 +27,11 @@ class Driveline {
   /// given each wheel's linear spin response; braked, the driven wheels stop.
   std::array<double, 4> spins_radps(const std::array<WheelStep, 4>& wheels, double axle_torque_nm,
                                     bool brake) const;
+  /// The ideal wheel-speed loop's spins [rad/s]: each driven axle's open differential gets the
+  /// torque that turns its carrier at exactly the target, the rear's `rear_carrier_radps` and in
+  /// 4WD the front's n times that; undriven wheels roll free.
+  std::array<double, 4> spinsAtCarrierSpeed_radps(const std::array<WheelStep, 4>& wheels,
+                                                  double rear_carrier_radps) const;
 
  private:
   std::array<double, 4> fourWheelDrive(const std::array<WheelStep, 4>& wheels,

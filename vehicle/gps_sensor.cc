@@ -52,7 +52,7 @@ GpsFix GpsSensor::measure(const Eigen::Vector2d& p_true_m, double t_s, double dt
   const bool scheduled = o.dropout_start_s >= 0.0 && t_s >= o.dropout_start_s - 1e-9 &&
                          t_s < o.dropout_start_s + o.dropout_duration_s - 1e-9;
   fix.valid = !((noise_ && dropout_left_s_ > 0.0) || scheduled);
-  if (noise_) {
+  if (noise_ && o.position_error) {
     const double scale = u_tail < o.tail_probability ? o.tail_scale : 1.0;
     fix.error_m = scale * o.sigma_m * Eigen::Vector2d(n0, n1) + multipath_m_;
     if (fix.float_solution) fix.error_m += float_bias_m_;

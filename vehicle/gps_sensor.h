@@ -26,6 +26,9 @@ struct GpsErrorOptions {
   double dropout_duration_mean_s = 1.0;     ///< exponential durations [s]
   double dropout_start_s = -1.0;            ///< a scheduled dropout from here (negative: none) [s]
   double dropout_duration_s = 0.0;          ///< for this long [s]
+  /// false: fixes without position error (core, tails, multipath, float bias), dropouts as
+  /// configured; every stream still draws, so the other sensors' numbers stay the same [-]
+  bool position_error = true;
 };
 
 /// One GPS fix.

@@ -29,6 +29,10 @@ ScalarSensorFaultOptions sensorFaultFrom(const ScenarioReader& sc, const std::st
 /// dropout and the faults of the three actuation sensors.
 void sensorsFrom(const ScenarioReader& sc, SensorSuiteOptions& s) {
   s.noise = sc.getBool("sensors.noise");
+  s.gps.position_error = sc.getBool("sensors.gps.noise");
+  s.steer_angle_noise = sc.getBool("sensors.steer_angle.noise");
+  s.wheel_speed_noise = sc.getBool("sensors.wheel_speed.noise");
+  s.steer_rate_noise = sc.getBool("sensors.steer_rate.noise");
   s.gps.sigma_m = sc.getDouble("sensors.gps.sigma_m");
   s.gps.dropout_start_s = sc.getDouble("sensors.gps.dropout_start_s");
   s.gps.dropout_duration_s = sc.getDouble("sensors.gps.dropout_duration_s");
@@ -87,6 +91,7 @@ PlantComponent bulletComponent() {
   // clang-format off
   c.keys = {
     flag("vehicle.four_wheel_drive", false, "Bullet tractor: four-wheel drive with a 3 % front lead instead of rear-wheel drive"),
+    flag("vehicle.ideal_speed_loop", false, "Bullet tractor: an ideal wheel-speed loop, the driven axles at exactly the commanded wheel speed every physics tick (no PID error, pedal lag or torque limit): the error budget's counterfactual"),
     real("vehicle.mass_kg", "kg", 850.0, closed(200, 5000), "Bullet tractor: operating mass with the operator (TZ25DA class)"),
 
     real("terrain.bump_rms_m", "m", 0.03, closed(0, 0.5), "RMS height of the field's bumps"),
@@ -168,6 +173,7 @@ TractorOptions tractorOptionsFrom(const ScenarioReader& sc) {
   o.wheelbase_m = sc.getDouble("vehicle.wheelbase_m");
   o.mass_kg = sc.getDouble("vehicle.mass_kg");
   o.driveline.four_wheel_drive = sc.getBool("vehicle.four_wheel_drive");
+  o.driveline.ideal_speed_loop = sc.getBool("vehicle.ideal_speed_loop");
   o.implement.enabled = sc.getBool("implement.enabled");
   o.implement.draft_n = sc.getDouble("implement.draft_n");
   o.implement.reference_speed_mps = sc.getDouble("reference.speed_mps");

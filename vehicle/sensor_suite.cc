@@ -14,6 +14,9 @@ double SensorSuite::Channel::read(double t_s, double truth, double noise_gain) {
 SensorSuite::SensorSuite(const SensorSuiteOptions& options, std::uint64_t seed,
                          std::string_view gps_core_stream)
     : noise_(options.noise),
+      steer_angle_noise_(options.steer_angle_noise),
+      wheel_speed_noise_(options.wheel_speed_noise),
+      steer_rate_noise_(options.steer_rate_noise),
       gps_(options.gps, options.noise, seed, gps_core_stream),
       steer_angle_(seed, "sensors.steer_angle", options.steer_angle_sigma_rad,
                    options.steer_angle_fault),
@@ -28,10 +31,10 @@ Measurement SensorSuite::measure(const SensedTruth& truth, double t_s, double dt
   const GpsFix fix = gps_.measure(truth.antenna_W_m, t_s, dt_s);
   y.gps_W_m = fix.position_m;
   y.gps_valid = fix.valid;
-  const double k = noise_ ? 1.0 : 0.0;
-  y.delta_rad = steer_angle_.read(t_s, truth.steer_angle_rad, k);
-  y.u1_mps = wheel_speed_.read(t_s, truth.wheel_speed_mps, k);
-  y.u2_radps = steer_rate_.read(t_s, truth.steer_rate_radps, k);
+  const auto gain = [this](bool channel_noise) { return noise_ && channel_noise ? 1.0 : 0.0; };
+  y.delta_rad = steer_angle_.read(t_s, truth.steer_angle_rad, gain(steer_angle_noise_));
+  y.u1_mps = wheel_speed_.read(t_s, truth.wheel_speed_mps, gain(wheel_speed_noise_));
+  y.u2_radps = steer_rate_.read(t_s, truth.steer_rate_radps, gain(steer_rate_noise_));
   return y;
 }
 

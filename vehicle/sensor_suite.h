@@ -23,6 +23,9 @@ namespace ft {
 /// Noise and faults of the four sensors.
 struct SensorSuiteOptions {
   bool noise = true;                           ///< false: noise-free measurements
+  /// Per actuation sensor, with `noise` on: false reads that sensor without noise (its sigma
+  /// stays what the estimators weigh it by). The GPS's is GpsErrorOptions::position_error.
+  bool steer_angle_noise = true, wheel_speed_noise = true, steer_rate_noise = true;
   GpsErrorOptions gps;                         ///< the GPS error model [m, s]
   double steer_angle_sigma_rad = 0.01745;      ///< potentiometer [rad], >= 0
   double wheel_speed_sigma_mps = 0.1;          ///< [m/s], >= 0
@@ -67,6 +70,7 @@ class SensorSuite {
   };
 
   bool noise_;
+  bool steer_angle_noise_, wheel_speed_noise_, steer_rate_noise_;
   GpsSensor gps_;
   Channel steer_angle_, wheel_speed_, steer_rate_;
 };

@@ -57,6 +57,9 @@ struct DrivelineOptions {
   double kp_per_mps = 0.4;        ///< wheel-speed PID: pedal per m/s of error [1/(m/s)]
   double ki_per_m = 0.6;          ///< [1/m]
   double kd_per_mps2 = 0.0;       ///< [s/m]
+  /// true: an ideal wheel-speed loop, the driven carriers at exactly the commanded speed every
+  /// physics tick (no PID error, pedal lag or torque limit): a counterfactual, not a machine [-]
+  bool ideal_speed_loop = false;
 };
 
 /// Steering: rate servo, Ackermann linkage, mechanical stop.

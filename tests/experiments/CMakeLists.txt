@@ -51,3 +51,7 @@ add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_no
 ft_add_test(registry_test SOURCES registry_test.cc LIBS ft_experiments)
 ft_add_test(outputs_doc_test SOURCES outputs_doc_test.cc LIBS ft_experiments)
 target_compile_definitions(outputs_doc_test PRIVATE FIELDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ft_add_test(budget_test SOURCES budget_test.cc batch_test_support.cc
+            LIBS ft_experiments nlohmann_json::nlohmann_json)
+target_compile_definitions(budget_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
+add_dependencies(budget_test fieldtrack)

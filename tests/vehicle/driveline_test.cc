@@ -64,5 +64,26 @@ TEST(DrivelineTest, FourWheelDriveTiesTheCarriersWithLeadAndKeepsThePower) {
   EXPECT_NEAR(t_r + n * t_f, torque, 1e-6);
 }
 
+// The ideal wheel-speed loop: each driven carrier exactly at its target, both wheels of an axle
+// with the same torque (an open differential), the undriven wheels free.
+TEST(DrivelineTest, IdealSpeedLoopPutsTheCarriersAtTheTarget) {
+  const double r_f = frontTire().radius_m, r_r = rearTire().radius_m;
+  const std::array<WheelStep, 4> w = rollingWheels();
+  const double target = 5.0 / r_r;
+  const std::array<double, 4> rear =
+      Driveline(DrivelineOptions{}, r_f, r_r).spinsAtCarrierSpeed_radps(w, target);
+  EXPECT_NEAR(0.5 * (rear[kRL] + rear[kRR]), target, kTol);
+  EXPECT_NEAR((rear[kRL] - w[kRL].freeOmega()) / w[kRL].torqueGain(),
+              (rear[kRR] - w[kRR].freeOmega()) / w[kRR].torqueGain(), 1e-6);
+  EXPECT_EQ(rear[kFL], w[kFL].freeOmega());
+
+  DrivelineOptions o;
+  o.four_wheel_drive = true;
+  const std::array<double, 4> all = Driveline(o, r_f, r_r).spinsAtCarrierSpeed_radps(w, target);
+  const double n = (1.0 + o.front_lead) * r_r / r_f;
+  EXPECT_NEAR(0.5 * (all[kRL] + all[kRR]), target, kTol);
+  EXPECT_NEAR(0.5 * (all[kFL] + all[kFR]), n * target, kTol);
+}
+
 }  // namespace
 }  // namespace ft

@@ -51,6 +51,27 @@ TEST(SensorSuiteTest, TheGpsStreamNameMovesOnlyTheGps) {
   EXPECT_EQ(ya.u1_mps, yb.u1_mps);
 }
 
+// A sensor's own noise flag silences that sensor alone; every stream still draws, so the others
+// read exactly what they read with every sensor noisy.
+TEST(SensorSuiteTest, ASensorsNoiseFlagSilencesOnlyThatSensor) {
+  SensorSuiteOptions quiet;
+  quiet.wheel_speed_noise = false;
+  quiet.gps.position_error = false;
+  SensorSuite a(SensorSuiteOptions{}, 5, "sensors.gps.core"), b(quiet, 5, "sensors.gps.core");
+  for (int k = 0; k < 20; ++k) {
+    const Measurement ya = a.measure(someTruth(), 0.2 * k, 0.2);
+    const Measurement yb = b.measure(someTruth(), 0.2 * k, 0.2);
+    EXPECT_EQ(yb.u1_mps, someTruth().wheel_speed_mps);
+    EXPECT_EQ(ya.gps_valid, yb.gps_valid);
+    if (yb.gps_valid) {
+      EXPECT_EQ(yb.gps_W_m, someTruth().antenna_W_m);
+    }
+    EXPECT_NE(ya.u1_mps, yb.u1_mps);
+    EXPECT_EQ(ya.delta_rad, yb.delta_rad);
+    EXPECT_EQ(ya.u2_radps, yb.u2_radps);
+  }
+}
+
 TEST(SensorSuiteTest, AFaultActsOnItsOwnSensor) {
   SensorSuiteOptions o;
   o.noise = false;
