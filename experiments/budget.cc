@@ -459,9 +459,9 @@ int runBudget(const Scenario& base, const BudgetOptions& options) {
   writeBudgetFigure((dir / "budget").string(), figure, results.front().strips.median_m,
                     results.front().headlands.median_m, options.seeds);
   std::printf(
-      "error budget over %d seeds: true time-based error, median over seeds of each run's mean "
+      "error budget over %d seed%s: true time-based error, median over seeds of each run's mean "
       "[m]; removed = median paired difference baseline - row\n%s",
-      options.seeds, budgetTable(results).c_str());
+      options.seeds, options.seeds == 1 ? "" : "s", budgetTable(results).c_str());
   std::printf("wrote %s, %s and %s.png\n", (dir / "budget.json").c_str(),
               (dir / "budget.csv").c_str(), (dir / "budget").c_str());
   std::fflush(stdout);

@@ -18,9 +18,10 @@ constexpr double kBarWidthPt = 9.0;
 
 std::string title(double strips_m, double headlands_m, int seeds) {
   char b[160];
-  std::snprintf(b, sizeof b,
-                "Error each source adds, %d seeds (baseline: strips %.3f m, headland turns %.3f m)",
-                seeds, strips_m, headlands_m);
+  std::snprintf(
+      b, sizeof b,
+      "Error each source adds, %d seed%s (baseline: strips %.3f m, headland turns %.3f m)", seeds,
+      seeds == 1 ? "" : "s", strips_m, headlands_m);
   return b;
 }
 
