@@ -609,6 +609,7 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
     }
     return 0;
   }
+  if (!options.write_outputs) return 0;
   const NotOk not_ok = writeOutputs(dir, plan);
   if (!not_ok.failed.empty()) {
     std::fprintf(stderr,

@@ -11,6 +11,7 @@
 #include "experiments/batch_plan.h"
 #include "experiments/bench.h"
 #include "experiments/cli.h"
+#include "experiments/budget.h"
 #include "experiments/plugin.h"
 #include "experiments/replay.h"
 #include "experiments/report.h"
@@ -281,6 +282,33 @@ int execute(BatchCommand& c) {
   return ft::runBatch(resolveScenario(c.scenario), c.options);
 }
 
+struct BudgetCommand {
+  CLI::App* app = nullptr;
+  ScenarioArgs scenario;
+  ft::BudgetOptions options;
+};
+
+void add(CLI::App& root, BudgetCommand& c) {
+  c.app = root.add_subcommand(
+      "budget",
+      "an error budget: paired runs on the same seeds, each removing one error source (bumps, "
+      "each sensor's noise, antenna sway, GPS dropouts, steering lag, wheel-speed loop, soil "
+      "patches, estimation), and all of them together");
+  addScenarioOptions(c.app, c.scenario);
+  c.options.seeds = 20;
+  c.app->add_option("--seeds", c.options.seeds, "seeds; every row runs on every seed")
+      ->check(CLI::Range(1, 100000));
+  c.app->add_option("--jobs", c.options.jobs, "runs at a time (default: the available cores)")
+      ->check(CLI::Range(1, 4096));
+  c.app->add_option("--out", c.options.out_dir, "budget directory to write (and resume)")
+      ->required();
+}
+
+int execute(BudgetCommand& c) {
+  for (const ft::LoadedPlugin& p : ft::loadedPlugins()) c.options.plugins.push_back(p.path);
+  return ft::runBudget(resolveScenario(c.scenario), c.options);
+}
+
 struct TuneCommand {
   CLI::App* app = nullptr;
   ScenarioArgs scenario;
@@ -316,6 +344,7 @@ struct Commands {
   ListCommand keys, components;
   DirCommand figures, video;
   BatchCommand batch;
+  BudgetCommand budget;
   TuneCommand tune;
 
   explicit Commands(CLI::App& root) {
@@ -325,14 +354,16 @@ struct Commands {
     add(root, keys, components);
     add(root, figures, video);
     add(root, batch);
+    add(root, budget);
     add(root, tune);
   }
 
   /// Loads the plug-ins the chosen subcommand names, before any scenario is made.
   void loadPlugins() const {
     for (const std::vector<std::string>* list :
-         {&run.scenario.plugins, &replay.scenario.plugins, &bench.scenario.plugins, &tune.scenario.plugins,
-          &batch.scenario.plugins, &keys.plugins, &components.plugins, &video.plugins}) {
+         {&run.scenario.plugins, &replay.scenario.plugins, &bench.scenario.plugins,
+          &tune.scenario.plugins, &batch.scenario.plugins, &budget.scenario.plugins, &keys.plugins,
+          &components.plugins, &video.plugins}) {
       for (const std::string& p : *list) ft::loadPlugin(p);
     }
   }
@@ -343,6 +374,7 @@ struct Commands {
     if (*bench.app) return ::execute(bench);
     if (*tune.app) return ::execute(tune);
     if (*batch.app) return ::execute(batch);
+    if (*budget.app) return ::execute(budget);
     if (*figures.app) return executeFigures(figures);
     if (*video.app) {
       makeVideo(video.dir, video.video);

@@ -68,3 +68,7 @@ ft_add_test(fault_campaign_test SOURCES fault_campaign_test.cc batch_test_suppor
             LIBS nlohmann_json::nlohmann_json LABELS faults)
 target_compile_definitions(fault_campaign_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
 add_dependencies(fault_campaign_test fieldtrack)
+ft_add_test(budget_test SOURCES budget_test.cc batch_test_support.cc
+            LIBS ft_experiments nlohmann_json::nlohmann_json)
+target_compile_definitions(budget_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
+add_dependencies(budget_test fieldtrack)
