@@ -38,6 +38,13 @@ Estimate MeasurementGuard::estimate(const Measurement& y) {
   c.delta_rad = guarded(c.delta_rad, last_finite_.delta_rad, rejected_);
   c.u1_mps = guarded(c.u1_mps, last_finite_.u1_mps, rejected_);
   c.u2_radps = guarded(c.u2_radps, last_finite_.u2_radps, rejected_);
+  // A non-finite IMU sample is not used at all: the tilt filter would carry it for good.
+  if (c.imu_valid && !(c.gyro_B_radps.allFinite() && c.accel_B_mps2.allFinite())) {
+    ++rejected_;
+    c.imu_valid = false;
+    c.gyro_B_radps.setZero();
+    c.accel_B_mps2.setZero();
+  }
   Estimate e = inner_->estimate(c);
   if (!finite(e)) {
     e = last_estimate_;

@@ -83,5 +83,25 @@ TEST(MeasurementGuard, ANonFiniteEstimateIsTheLastFiniteOneMarkedInvalid) {
   EXPECT_EQ(e.x(2), 3.0);
 }
 
+TEST(MeasurementGuard, ANonFiniteImuSampleIsMarkedInvalidAndZeroed) {
+  auto probe = std::make_unique<Probe>();
+  Probe& p = *probe;
+  MeasurementGuard guard(std::move(probe));
+  Measurement y = reading(0.0);
+  y.imu_valid = true;
+  y.gyro_B_radps << 0.01, 0.02, 0.03;
+  y.accel_B_mps2 << 0.1, 0.2, 9.8;
+  guard.estimate(y);
+  EXPECT_TRUE(p.seen.imu_valid);
+  EXPECT_EQ(p.seen.gyro_B_radps, y.gyro_B_radps);
+  EXPECT_EQ(guard.health().rejected_readings, 0);
+  y.gyro_B_radps.y() = std::numeric_limits<double>::infinity();
+  guard.estimate(y);
+  EXPECT_FALSE(p.seen.imu_valid);
+  EXPECT_TRUE(p.seen.gyro_B_radps.isZero());
+  EXPECT_TRUE(p.seen.accel_B_mps2.isZero());
+  EXPECT_EQ(guard.health().rejected_readings, 1);
+}
+
 }  // namespace
 }  // namespace ft
