@@ -35,10 +35,13 @@ double numberAt(const Json& j, const std::vector<std::string>& path, double fall
 
 /// What a figure would otherwise draw as silent nonsense: a record cut short at a line end (fewer
 /// rows than summary.json counts), times that stand still or run back, positions that are not
-/// finite or lie beyond any field.
+/// finite or lie beyond any field. A replay's directory (summary.json with a `replay` section) has
+/// no truth: its true_* columns are nan by design and are not checked.
 void checkSamples(const CsvTable& samples, const Json& summary, const std::string& summary_path) {
   samples.increasingNumbers("t_s");
+  const bool replay = summary.contains("replay");
   for (const char* c : {"ref_x_m", "ref_y_m", "true_x_m", "true_y_m", "est_x_m", "est_y_m"}) {
+    if (replay && std::string(c).rfind("true_", 0) == 0) continue;
     if (samples.has(c)) samples.boundedNumbers(c, kRecordCoordinateLimit_m);
   }
   if (summary.contains("samples") && summary["samples"].is_number_integer()) {

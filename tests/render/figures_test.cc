@@ -209,11 +209,12 @@ TEST_F(RunFigures, AMalformedSampleIsReportedWithFileLineAndColumn) {
   {
     std::ofstream s(dir_ / "samples.csv", std::ios::app);
     std::string bad(kHeader);
-    // A row with every field "1" but ref_x_m (column 3) garbled.
+    // A row after the last one (t_s 31 s) with every other field "1" but ref_x_m (column 3)
+    // garbled.
     std::string row;
     const int fields = static_cast<int>(std::count(bad.begin(), bad.end(), ',')) + 1;
     for (int c = 1; c <= fields; ++c)
-      row += (c > 1 ? "," : "") + std::string(c == 3 ? "1.2.3" : "1");
+      row += (c > 1 ? "," : "") + std::string(c == 1 ? "31" : c == 3 ? "1.2.3" : "1");
     s << row << "\n";
   }
   try {
