@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <system_error>
 
@@ -27,14 +28,32 @@ enum Col : std::size_t {
   kCmdU1,
   kCmdU2,
   kCmdBrake,
+  kImuValid,
+  kGyroX,
+  kGyroY,
+  kGyroZ,
+  kAccelX,
+  kAccelY,
+  kAccelZ,
   kColumnCount
 };
+
+// The IMU's columns: a log has all of them or none.
+constexpr std::size_t kImuColumns[] = {kImuValid, kGyroX,  kGyroY, kGyroZ,
+                                       kAccelX,   kAccelY, kAccelZ};
 
 std::string fieldList(const std::vector<LogColumn>& columns, Need need) {
   std::string s;
   for (const LogColumn& c : columns) {
     if (c.need == need) s += (s.empty() ? "" : ", ") + std::string(c.name);
   }
+  return s;
+}
+
+std::string imuColumnList(const std::vector<LogColumn>& columns) {
+  std::string s;
+  for (const std::size_t c : kImuColumns)
+    s += (s.empty() ? "" : ", ") + std::string(columns[c].name);
   return s;
 }
 
@@ -53,6 +72,13 @@ const std::vector<LogColumn>& measurementLogColumns() {
     {"cmd_u1_mps", "m/s", "wheel-speed command issued after the sample (the MHE's input guess for the next interval); absent: u1_mps", Need::kOptional},
     {"cmd_u2_radps", "rad/s", "steering-rate command issued after the sample; absent: u2_radps", Need::kOptional},
     {"cmd_brake", "", "1 if the command was a brake to a stop (the MHE's guess is then zero input); absent: 0", Need::kOptional},
+    {"imu_valid", "", "1 for an IMU sample to use, 0 for none (its six values may then be empty or nan); absent: 0, no IMU", Need::kOptional},
+    {"gyro_x_radps", "rad/s", "IMU angular rate about the vehicle's forward axis, mean over the interval that ends at t_s; absent: 0", Need::kOptional},
+    {"gyro_y_radps", "rad/s", "the same about the left axis; absent: 0", Need::kOptional},
+    {"gyro_z_radps", "rad/s", "the same about the up axis; absent: 0", Need::kOptional},
+    {"accel_x_mps2", "m/s^2", "IMU specific force (acceleration less gravity) along the vehicle's forward axis, mean over the interval; absent: 0", Need::kOptional},
+    {"accel_y_mps2", "m/s^2", "the same along the left axis; absent: 0", Need::kOptional},
+    {"accel_z_mps2", "m/s^2", "the same along the up axis (+g at rest on level ground); absent: 0", Need::kOptional},
   };
   return columns;
 }
@@ -60,7 +86,7 @@ const std::vector<LogColumn>& measurementLogColumns() {
 
 MeasurementLog parseMeasurementLog(const std::string& text, const std::string& source) {
   const std::vector<LogColumn>& known = measurementLogColumns();
-  static_assert(kColumnCount == 10, "the Col enum follows measurementLogColumns()");
+  static_assert(kColumnCount == 17, "the Col enum follows measurementLogColumns()");
   auto where = [&](std::size_t line, std::size_t column = 0) {
     return source + ":" + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : "") +
            ": ";
@@ -112,6 +138,16 @@ MeasurementLog parseMeasurementLog(const std::string& text, const std::string& s
                                 "or not at all");
     }
     log.has_command = at[kCmdU1] != SIZE_MAX;
+    std::size_t imu_present = 0;
+    for (const std::size_t c : kImuColumns) imu_present += at[c] != SIZE_MAX ? 1 : 0;
+    if (imu_present != 0 && imu_present != std::size(kImuColumns)) {
+      const std::size_t* missing = std::find_if(std::begin(kImuColumns), std::end(kImuColumns),
+                                                [&](std::size_t c) { return at[c] == SIZE_MAX; });
+      throw MeasurementLogError(where(line) + "missing column '" + known[*missing].name +
+                                "': the IMU is logged as all of " + imuColumnList(known) +
+                                " or not at all");
+    }
+    log.has_imu = imu_present != 0;
   };
 
   auto readRow = [&](std::size_t line, const std::vector<std::string_view>& fields) {
@@ -143,21 +179,26 @@ MeasurementLog parseMeasurementLog(const std::string& text, const std::string& s
     s.line = line;
     s.y.t_s = number(kT, 0.0);
     s.y.gps_valid = flag(kGpsValid);
-    for (const std::size_t c : {kGpsX, kGpsY}) {
-      // An invalid fix is never weighed (its rows leave the MHE's cost and the EKF's update), but
-      // a non-finite value would still poison the arithmetic: an empty or nan one reads as 0.
+    // A value of an invalid reading (the fix of gps_valid 0, the IMU's of imu_valid 0) is never
+    // weighed, but a non-finite one would still poison the arithmetic: empty or nan reads as 0.
+    auto unlessInvalid = [&](std::size_t c, bool valid) {
+      if (at[c] == SIZE_MAX) return 0.0;
       double v = 0.0;
       const bool placeholder =
-          !s.y.gps_valid &&
-          (fields[at[c]].empty() || (parseCsvNumber(fields[at[c]], v) && std::isnan(v)));
-      s.y.gps_W_m(c == kGpsX ? 0 : 1) = placeholder ? 0.0 : number(c, 0.0);
-    }
+          !valid && (fields[at[c]].empty() || (parseCsvNumber(fields[at[c]], v) && std::isnan(v)));
+      return placeholder ? 0.0 : number(c, 0.0);
+    };
+    // One field after the other, so a row's first bad field is the one named.
+    for (int i = 0; i < 2; ++i) s.y.gps_W_m(i) = unlessInvalid(kGpsX + i, s.y.gps_valid);
     s.y.delta_rad = number(kDelta, 0.0);
     s.y.u1_mps = number(kU1, 0.0);
     s.y.u2_radps = number(kU2, 0.0);
     s.command.u1_mps = number(kCmdU1, s.y.u1_mps);
     s.command.u2_radps = number(kCmdU2, s.y.u2_radps);
     s.command.brake = flag(kCmdBrake);
+    s.y.imu_valid = flag(kImuValid);
+    for (int i = 0; i < 3; ++i) s.y.gyro_B_radps(i) = unlessInvalid(kGyroX + i, s.y.imu_valid);
+    for (int i = 0; i < 3; ++i) s.y.accel_B_mps2(i) = unlessInvalid(kAccelX + i, s.y.imu_valid);
     if (!log.samples.empty()) {
       const LogSample& last = log.samples.back();
       if (s.y.t_s == last.y.t_s) {
@@ -210,22 +251,38 @@ MeasurementLog readMeasurementLog(const std::string& path, std::uintmax_t max_by
   return parseMeasurementLog(text, path);
 }
 
-std::string measurementLogHeader() {
+std::string measurementLogHeader(bool with_imu) {
+  const std::vector<LogColumn>& columns = measurementLogColumns();
+  const std::size_t n = with_imu ? kColumnCount : kImuValid;
   std::string s;
-  for (const LogColumn& c : measurementLogColumns())
-    s += (s.empty() ? "" : ",") + std::string(c.name);
+  for (std::size_t c = 0; c < n; ++c) s += (s.empty() ? "" : ",") + std::string(columns[c].name);
   return s + "\n";
 }
 
-std::string measurementLogRow(const Measurement& y, const Command& command) {
-  const double values[kColumnCount] = {
-      y.t_s,    y.gps_W_m.x(), y.gps_W_m.y(),  y.gps_valid ? 1.0 : 0.0, y.delta_rad,
-      y.u1_mps, y.u2_radps,    command.u1_mps, command.u2_radps,        command.brake ? 1.0 : 0.0};
+std::string measurementLogRow(const Measurement& y, const Command& command, bool with_imu) {
+  const double values[kColumnCount] = {y.t_s,
+                                       y.gps_W_m.x(),
+                                       y.gps_W_m.y(),
+                                       y.gps_valid ? 1.0 : 0.0,
+                                       y.delta_rad,
+                                       y.u1_mps,
+                                       y.u2_radps,
+                                       command.u1_mps,
+                                       command.u2_radps,
+                                       command.brake ? 1.0 : 0.0,
+                                       y.imu_valid ? 1.0 : 0.0,
+                                       y.gyro_B_radps.x(),
+                                       y.gyro_B_radps.y(),
+                                       y.gyro_B_radps.z(),
+                                       y.accel_B_mps2.x(),
+                                       y.accel_B_mps2.y(),
+                                       y.accel_B_mps2.z()};
+  const std::size_t n = with_imu ? kColumnCount : kImuValid;
   std::string s;
-  for (std::size_t c = 0; c < kColumnCount; ++c) {
+  for (std::size_t c = 0; c < n; ++c) {
     if (c) s += ',';
-    s += c == kGpsValid || c == kCmdBrake ? (values[c] != 0.0 ? "1" : "0")
-                                          : formatDoubleExact(values[c]);
+    s += c == kGpsValid || c == kCmdBrake || c == kImuValid ? (values[c] != 0.0 ? "1" : "0")
+                                                            : formatDoubleExact(values[c]);
   }
   return s + "\n";
 }

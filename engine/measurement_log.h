@@ -9,9 +9,17 @@
 // measurementLogColumns() lists the known ones with their units. A required column that is
 // missing is an error; a column the table does not know is read past and reported
 // (MeasurementLog::ignored_columns), so a logger may add columns and a later fieldtrack may learn
-// them (an IMU's) without breaking older logs. Numbers are decimal text; nan and inf are refused,
-// except in the fix of a row whose fix is invalid (gps_valid 0), whose position may be empty or
-// nan. Time stamps strictly increase. Frames: world x east, y north (the scenario's frame).
+// them without breaking older logs. The IMU's seven columns (imu_valid, gyro_*_radps,
+// accel_*_mps2, in the vehicle frame B as Measurement holds them) are optional, all or none:
+// without them a sample's imu_valid is false and its vectors zero, as on the kinematic plant.
+// Numbers are decimal text; nan and inf are refused, except in the values of an invalid reading
+// (the fix of gps_valid 0, the IMU's of imu_valid 0), which may be empty or nan. Time stamps
+// strictly increase. Frames: world x east, y north (the scenario's frame).
+//
+// The per-sensor time stamps of Measurement (gps_stamp_s, ...) are not in the format: no
+// estimator reads them (only the loop supervisor's stale-sensor check, which a replay does not
+// run), and a stale sensor's held reading, which the estimator does see, is in the row. A log's
+// samples therefore carry NaN stamps, as a plant without stamps gives.
 
 #include <cstdint>
 #include <stdexcept>
@@ -61,13 +69,16 @@ struct MeasurementLog {
   /// Whether the log holds the issued command (cmd_u1_mps, cmd_u2_radps); without it a sample's
   /// command reads as its measured input (u1_mps, u2_radps), brake 0.
   bool has_command = false;
+  /// Whether the log holds the IMU's columns; without them every sample's imu_valid is false.
+  bool has_imu = false;
   std::vector<std::string> ignored_columns;  ///< header names the format does not know
 };
 
 /// Parses log text; `source` names it in errors.
 /// @throws MeasurementLogError for an empty text, a missing header, a missing required column, a
 ///         column named twice, a row with another field count than the header, a field that is
-///         not a number (nan and inf included, except as above), a flag other than 0 or 1, a
+///         not a number (nan and inf included, except as above), some of the IMU's columns
+///         without the others, a flag other than 0 or 1, a
 ///         time stamp not above the previous row's (duplicate or backwards, naming both lines),
 ///         and a last line without a line end.
 MeasurementLog parseMeasurementLog(const std::string& text, const std::string& source);
@@ -76,11 +87,12 @@ MeasurementLog parseMeasurementLog(const std::string& text, const std::string& s
 MeasurementLog readMeasurementLog(const std::string& path,
                                   std::uintmax_t max_bytes = kMaxMeasurementLogBytes);
 
-/// The header row of the format, with its line end.
-std::string measurementLogHeader();
+/// The header row of the format, with its line end; the IMU's columns only with_imu.
+std::string measurementLogHeader(bool with_imu);
 
 /// One row, with its line end: every number written as the shortest text that reads back to the
-/// same double (formatDoubleExact), so a replay sees the very bits the loop's estimator saw.
-std::string measurementLogRow(const Measurement& y, const Command& command);
+/// same double (formatDoubleExact), so a replay sees the very bits the loop's estimator saw; the
+/// IMU's columns only with_imu (as the header has them).
+std::string measurementLogRow(const Measurement& y, const Command& command, bool with_imu);
 
 }  // namespace ft

@@ -10,6 +10,7 @@
 #include "engine/file_io.h"
 #include "engine/scenario_key.h"
 #include "estimator/estimator_registry.h"
+#include "estimator/measurement_guard.h"
 #include "experiments/run_directory.h"
 
 namespace ft {
@@ -83,6 +84,7 @@ std::vector<LogSample> schedule(const MeasurementLog& log, double ts, const Repl
         LogSample f = held;
         f.y.t_s = t0 + static_cast<double>(k) * ts;
         f.y.gps_valid = false;
+        f.y.imu_valid = false;  // no IMU sample either: its means are not held over the gap
         out.push_back(f);
       }
       r.filled_samples += static_cast<int>(missing);
@@ -151,10 +153,12 @@ ReplayResult replayLog(const MeasurementLog& log, const Scenario& sc,
                              sc.getDouble("sensors.gps.antenna_offset_m"));
   const std::string name = sc.getString("estimator");
   const NoTruth no_truth(name);
-  const std::unique_ptr<Estimator> estimator =
+  // Built as LoopComponents builds it (experiments/components.cc): the registry's estimator with
+  // the scenario's options (terrain compensation included), inside the measurement guard.
+  const std::unique_ptr<Estimator> estimator = std::make_unique<MeasurementGuard>(
       estimatorRegistry()
           .get(name, "estimator")
-          .make(sc, EstimatorContext{model, no_truth, sc.getBool("nmpc.fixed_params")});
+          .make(sc, EstimatorContext{model, no_truth, sc.getBool("nmpc.fixed_params")}));
 
   // The loop's order at a sample (engine/simulator.cc): estimation, the command, preparation.
   using Clock = std::chrono::steady_clock;
@@ -216,6 +220,7 @@ Json replaySummaryJson(const Scenario& sc, const ReplayResult& r, const Measurem
       {"invalid_fixes", r.invalid_fixes},
       {"gaps", gaps},
       {"has_command", log.has_command},
+      {"has_imu", log.has_imu},
       {"ignored_columns", log.ignored_columns},
       {"sample_period_s", sc.getDouble("sample.period_s")},
       {"grid_tolerance_s", kGridTolerance * sc.getDouble("sample.period_s")},

@@ -2,14 +2,15 @@
 // Replay of a measurement log (engine/measurement_log.h) through an estimator (docs/design.md,
 // "Replay"): the estimator the scenario selects, built by the same registry with the same
 // options as in a closed loop, is handed the log's samples in the loop's order — estimation
-// phase, then the preparation phase with the command issued after the sample — so a run's own
+// phase, then the preparation phase with the command issued after the sample — inside the
+// measurement guard the loop wraps it in (estimator/measurement_guard.h), so a run's own
 // measurements.csv and scenario.yaml give that run's estimates bit for bit.
 //
 // Time: the MHE and the EKF are discretized at sample.period_s (Ts); their RK4 map and the MHE's
 // window assume every interval is Ts. A log's rows must therefore lie on the grid t_0 + n Ts
 // (t_0 the first row's time stamp) within kGridTolerance Ts, one row per grid slot. A slot with no
-// row (a gap) becomes a sample whose fix is invalid and whose steering angle, wheel speed,
-// steering rate and command hold the previous row's values; a gap longer than
+// row (a gap) becomes a sample whose fix and IMU sample are invalid and whose steering angle,
+// wheel speed, steering rate and command hold the previous row's values; a gap longer than
 // ReplayOptions::max_gap_s is refused. A row off the grid, or a second row in a slot, is refused
 // naming its line.
 

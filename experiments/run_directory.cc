@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -277,8 +278,11 @@ std::string scenarioYaml(const Scenario& sc) {
 }
 
 std::string measurementsCsv(const Recorder& recorder) {
-  std::string csv = measurementLogHeader();
-  for (const SampleRecord& s : recorder.samples()) csv += measurementLogRow(s.y, s.command);
+  const std::vector<SampleRecord>& samples = recorder.samples();
+  const bool with_imu = std::any_of(samples.begin(), samples.end(),
+                                    [](const SampleRecord& s) { return s.y.imu_valid; });
+  std::string csv = measurementLogHeader(with_imu);
+  for (const SampleRecord& s : samples) csv += measurementLogRow(s.y, s.command, with_imu);
   return csv;
 }
 

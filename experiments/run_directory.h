@@ -49,7 +49,9 @@ std::string samplesCsv(const RunResult& r, SampleSource source = SampleSource::k
 std::string scenarioYaml(const Scenario& sc);
 
 /// measurements.csv: what the estimator was handed at each sample and the command issued after
-/// it, in the measurement-log format (engine/measurement_log.h), every number exact.
+/// it, in the measurement-log format (engine/measurement_log.h), every number exact; with the
+/// IMU's columns when the plant carries an IMU (a sample of the run has imu_valid: the Bullet
+/// tractor's every sample has).
 std::string measurementsCsv(const Recorder& recorder);
 
 struct RunDirectoryOptions {

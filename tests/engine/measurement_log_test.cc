@@ -1,6 +1,6 @@
 // The measurement-log format (engine/measurement_log.h): rows written are read back bit for bit,
-// optional and unknown columns are handled as documented, and every malformed log is refused
-// naming the file, the line and, for a field, the column.
+// the IMU's columns included, optional and unknown columns are handled as documented, and every
+// malformed log is refused naming the file, the line and, for a field, the column.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-const std::string kHeader = measurementLogHeader();
+const std::string kHeader = measurementLogHeader(false);
 
 /// The message of the MeasurementLogError that parsing `text` throws ("" if it parses).
 std::string errorOf(const std::string& text) {
@@ -45,7 +45,7 @@ TEST(MeasurementLog, WrittenRowsReadBackBitForBit) {
     y.u2_radps = awkward[(k + 4) % 6];
     Command c{awkward[(k + 5) % 6], awkward[k] / 7.0, k == 5};
     written.emplace_back(y, c);
-    text += measurementLogRow(y, c);
+    text += measurementLogRow(y, c, false);
   }
   const MeasurementLog log = parseMeasurementLog(text, "log.csv");
   ASSERT_EQ(log.samples.size(), written.size());
@@ -66,6 +66,75 @@ TEST(MeasurementLog, WrittenRowsReadBackBitForBit) {
     EXPECT_TRUE(sameBits(written[k].second.u2_radps, b.command.u2_radps)) << k;
     EXPECT_EQ(written[k].second.brake, b.command.brake) << k;
   }
+}
+
+TEST(MeasurementLog, ImuColumnsAreWrittenOnlyWithImuAndReadBackBitForBit) {
+  EXPECT_EQ(measurementLogHeader(false).find("imu"), std::string::npos);
+  const std::string header = measurementLogHeader(true);
+  EXPECT_NE(header.find(",imu_valid,gyro_x_radps,gyro_y_radps,gyro_z_radps,accel_x_mps2,"
+                        "accel_y_mps2,accel_z_mps2\n"),
+            std::string::npos)
+      << header;
+  const double awkward[] = {0.1 + 0.2, -0.0, 5e-324, 1.0 / 3.0, -123456.789012345678, 1e300};
+  std::string text = header;
+  std::vector<Measurement> written;
+  for (int k = 0; k < 6; ++k) {
+    Measurement y;
+    y.t_s = 0.2 * k;
+    y.imu_valid = k != 3;
+    for (int a = 0; a < 3; ++a) {
+      y.gyro_B_radps(a) = awkward[(k + a) % 6];
+      y.accel_B_mps2(a) = -awkward[(k + a + 3) % 6];
+    }
+    written.push_back(y);
+    text += measurementLogRow(y, Command{}, true);
+  }
+  const MeasurementLog log = parseMeasurementLog(text, "log.csv");
+  EXPECT_TRUE(log.has_imu);
+  EXPECT_TRUE(log.ignored_columns.empty());
+  ASSERT_EQ(log.samples.size(), written.size());
+  for (std::size_t k = 0; k < written.size(); ++k) {
+    const Measurement& a = written[k];
+    const Measurement& b = log.samples[k].y;
+    EXPECT_EQ(a.imu_valid, b.imu_valid) << k;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(sameBits(a.gyro_B_radps(i), b.gyro_B_radps(i))) << k << " gyro " << i;
+      EXPECT_TRUE(sameBits(a.accel_B_mps2(i), b.accel_B_mps2(i))) << k << " accel " << i;
+    }
+  }
+}
+
+TEST(MeasurementLog, WithoutImuColumnsNoSampleHasAnImuReading) {
+  const MeasurementLog log = parseMeasurementLog(
+      "t_s,gps_x_m,gps_y_m,gps_valid,delta_rad,u1_mps,u2_radps\n0,1,2,1,0,0,0\n", "log.csv");
+  EXPECT_FALSE(log.has_imu);
+  ASSERT_EQ(log.samples.size(), 1u);
+  EXPECT_FALSE(log.samples[0].y.imu_valid);
+  EXPECT_EQ(log.samples[0].y.gyro_B_radps, Eigen::Vector3d::Zero());
+  EXPECT_EQ(log.samples[0].y.accel_B_mps2, Eigen::Vector3d::Zero());
+}
+
+TEST(MeasurementLog, SomeImuColumnsWithoutTheOthersAreRefusedNamingTheFirstMissing) {
+  const std::string e = errorOf(
+      "t_s,gps_x_m,gps_y_m,gps_valid,delta_rad,u1_mps,u2_radps,imu_valid,gyro_x_radps,"
+      "gyro_y_radps,gyro_z_radps,accel_x_mps2,accel_z_mps2\n0,0,0,1,0,0,0,1,0,0,0,0,9.81\n");
+  EXPECT_NE(e.find("log.csv:1: missing column 'accel_y_mps2'"), std::string::npos) << e;
+}
+
+TEST(MeasurementLog, AnInvalidImuSampleMayHaveNoValuesAndAValidOneMust) {
+  const std::string imu_header =
+      "t_s,gps_x_m,gps_y_m,gps_valid,delta_rad,u1_mps,u2_radps,imu_valid,gyro_x_radps,"
+      "gyro_y_radps,gyro_z_radps,accel_x_mps2,accel_y_mps2,accel_z_mps2\n";
+  const MeasurementLog log = parseMeasurementLog(
+      imu_header + "0,0,0,1,0,0,0,0,,,,,,\n0.2,0,0,1,0,0,0,0,nan,nan,nan,nan,nan,nan\n", "log.csv");
+  ASSERT_EQ(log.samples.size(), 2u);
+  for (const LogSample& s : log.samples) {
+    EXPECT_FALSE(s.y.imu_valid);
+    EXPECT_EQ(s.y.gyro_B_radps, Eigen::Vector3d::Zero());
+    EXPECT_EQ(s.y.accel_B_mps2, Eigen::Vector3d::Zero());
+  }
+  const std::string e = errorOf(imu_header + "0,0,0,1,0,0,0,1,0,nan,0,0,0,9.81\n");
+  EXPECT_NE(e.find("log.csv:2:10: column 'gyro_y_radps'"), std::string::npos) << e;
 }
 
 TEST(MeasurementLog, ColumnsAreFoundByNameAndUnknownOnesAreReportedNotRead) {

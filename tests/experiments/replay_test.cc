@@ -1,6 +1,7 @@
 // Replay (experiments/replay.h): the replay of a run's measurements.csv with its scenario.yaml is
 // the estimator the loop ran — every estimate and every health figure equal bit for bit — for the
-// MHE and the EKF on the Bullet paper scenario (with its GPS dropouts) and on the kinematic plant
+// MHE and the EKF on the Bullet paper scenario (with its GPS dropouts), on the paper's stack and
+// on fieldtrack's (terrain compensation reading the logged IMU), and on the kinematic plant
 // (with a dropout); gaps are filled as documented; a log off the grid, a gap too long and an
 // estimator that needs the truth are refused; the command line writes nothing for a bad log.
 #include <gtest/gtest.h>
@@ -35,10 +36,11 @@ struct Case {
   const char* preset;
   const char* estimator;
   const char* extra;  ///< more --set arguments, separated by spaces
+  const char* stack = "paper";
 };
 
 std::string caseName(const ::testing::TestParamInfo<Case>& info) {
-  return std::string(info.param.preset) + "_" + info.param.estimator;
+  return std::string(info.param.preset) + "_" + info.param.estimator + "_" + info.param.stack;
 }
 
 class ReplayOfARun : public ::testing::TestWithParam<Case> {};
@@ -48,18 +50,24 @@ class ReplayOfARun : public ::testing::TestWithParam<Case> {};
 TEST_P(ReplayOfARun, GivesTheLoopsEstimatesBitForBit) {
   const Case& c = GetParam();
   Scenario sc = Scenario::fromPreset(c.preset);
+  sc.set(std::string("stack=") + c.stack);
   sc.set(std::string("estimator=") + c.estimator);
   sc.set("duration_s=60");
   std::istringstream extra(c.extra);
   for (std::string set; extra >> set;) sc.set(set);
   const RunResult run = runScenario(sc);
-  const fs::path dir = tempDir(std::string("ft_replay_") + c.preset + "_" + c.estimator);
+  const fs::path dir =
+      tempDir(std::string("ft_replay_") + c.preset + "_" + c.estimator + "_" + c.stack);
   writeRunDirectory(dir.string(), sc, run, RunDirectoryOptions{true});
 
   Scenario again = Scenario::defaults();
   again.mergeYamlFile((dir / "scenario.yaml").string());
   const MeasurementLog log = readMeasurementLog((dir / "measurements.csv").string());
   const ReplayResult r = replayLog(log, again);
+  // The Bullet tractor's IMU is in the log, and on the fieldtrack stack the estimator reads it.
+  const bool bullet = sc.getString("plant") == "bullet";
+  EXPECT_EQ(log.has_imu, bullet);
+  EXPECT_EQ(again.getBool("terrain_compensation.enabled"), std::string(c.stack) == "fieldtrack");
 
   const auto& a = run.recorder.samples();
   const auto& b = r.run.recorder.samples();
@@ -73,7 +81,8 @@ TEST_P(ReplayOfARun, GivesTheLoopsEstimatesBitForBit) {
                 a[k].estimator.qp_status == b[k].estimator.qp_status &&
                 a[k].estimator.qp_iterations == b[k].estimator.qp_iterations &&
                 sameBits(a[k].estimator.chi2, b[k].estimator.chi2) &&
-                a[k].estimator.param_out_of_bounds == b[k].estimator.param_out_of_bounds;
+                a[k].estimator.param_out_of_bounds == b[k].estimator.param_out_of_bounds &&
+                a[k].estimator.rejected_readings == b[k].estimator.rejected_readings;
     for (int i = 0; i < kNx; ++i) same = same && sameBits(a[k].estimate.x(i), b[k].estimate.x(i));
     for (int i = 0; i < kNp; ++i) {
       same = same && sameBits(a[k].estimate.p(i), b[k].estimate.p(i)) &&
@@ -94,6 +103,8 @@ TEST_P(ReplayOfARun, GivesTheLoopsEstimatesBitForBit) {
 INSTANTIATE_TEST_SUITE_P(
     PresetsAndEstimators, ReplayOfARun,
     ::testing::Values(Case{"paper", "mhe", ""}, Case{"paper", "ekf", ""},
+                      Case{"paper", "mhe", "", "fieldtrack"},
+                      Case{"paper", "ekf", "", "fieldtrack"},
                       Case{"kinematic", "mhe",
                            "sensors.gps.dropout_start_s=30 sensors.gps.dropout_duration_s=4"},
                       Case{"kinematic", "ekf",
