@@ -8,5 +8,6 @@ add_library(ft_controller
   path_tracker.cc
   reference.cc
   reference_registry.cc
+  speed_loop_compensator.cc
 )
 target_link_libraries(ft_controller PUBLIC ft_vehicle)

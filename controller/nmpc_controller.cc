@@ -5,6 +5,12 @@
 #include <memory>
 
 namespace ft {
+namespace {
+
+/// Offset within which the approach from the start pose counts as over [m].
+constexpr double kSettledOffset_m = 0.1;
+
+}  // namespace
 
 NmpcController::NmpcController(const KinematicModel& model, const NmpcOptions& options,
                                const Reference& reference, bool fixed_params,
@@ -48,9 +54,13 @@ Command NmpcController::feedback(const Estimate& estimate, double t_s) {
   const AugVec z0 = augment(estimate.x, p);
   if (integral_.gain_1ps > 0.0) {
     const ReferencePoint r = reference_.at(t_s);
-    if (r.segment == Segment::kStrip) {
-      const Eigen::Vector2d n(-std::sin(r.heading_rad), std::cos(r.heading_rad));
-      const double e = (estimate.x(Ix::x) - r.x_m) * n.x() + (estimate.x(Ix::y) - r.y_m) * n.y();
+    const Eigen::Vector2d n(-std::sin(r.heading_rad), std::cos(r.heading_rad));
+    const double e = (estimate.x(Ix::x) - r.x_m) * n.x() + (estimate.x(Ix::y) - r.y_m) * n.y();
+    // The integral is for a steady push, not for the approach from the start pose: it starts once
+    // the estimated offset has first come within kSettledOffset_m of the path (integrating the
+    // approach's tail overshoots the first strip by 4 cm on the cross slope, docs/results.md).
+    if (std::abs(e) < kSettledOffset_m) settled_ = true;
+    if (r.segment == Segment::kStrip && settled_) {
       shift_W_m_ -= integral_.gain_1ps * nmpc_.options().sample_period_s * e * n;
       const double norm = shift_W_m_.norm();
       if (norm > integral_.max_shift_m) shift_W_m_ *= integral_.max_shift_m / norm;

@@ -49,6 +49,7 @@ class NmpcController final : public Controller {
   LateralIntegralOptions integral_;
   Eigen::Vector2d shift_W_m_ = Eigen::Vector2d::Zero();  // S: the references' shift in W [m]
   bool initialized_ = false;
+  bool settled_ = false;  // the approach is over: the integral may start
   SolverHealth health_;
 };
 

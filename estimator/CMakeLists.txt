@@ -3,6 +3,7 @@ add_library(ft_estimator
   course_initializer.cc
   ekf.cc
   estimator_registry.cc
+  gyro_heading.cc
   measurement_guard.cc
   mhe.cc
   mhe_estimator.cc

@@ -74,12 +74,14 @@ void Ekf::update(const Vec3& y_state, bool gps_valid) {
 }
 
 EkfEstimator::EkfEstimator(const KinematicModel& model, const EkfOptions& options,
-                           bool fixed_params, const TerrainCompensationOptions& terrain)
+                           bool fixed_params, const TerrainCompensationOptions& terrain,
+                           const GyroHeadingOptions& gyro_heading)
     : model_(model),
       options_(options),
       ekf_(model, options, fixed_params),
       course_(options.startup),
-      terrain_(terrain) {}
+      terrain_(terrain),
+      gyro_heading_(gyro_heading) {}
 
 Estimate EkfEstimator::estimate(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
@@ -113,6 +115,8 @@ Estimate EkfEstimator::estimate(const Measurement& y) {
   e.x = z.head<kNx>();
   const ParamVec p_raw = z.tail<kNp>();
   e.p = p_raw.cwiseMax(options_.safety_min).cwiseMin(options_.safety_max);
+  e.x(Ix::beta) =
+      gyro_heading_.update(y, e.x(Ix::beta), terrain_.roll_rad(), terrain_.pitch_rad());
   e.u1_hat_mps = y.u1_mps;
   e.valid = true;
   health_.qp_status = 0;
@@ -142,9 +146,11 @@ EstimatorComponent ekfComponent() {
   c.name = "ekf";
   c.description = "extended Kalman filter of the same augmented state, the baseline of Sec. 6";
   c.keys = terrainCompensationKeys();
+  for (KeySpec& k : gyroHeadingKeys()) c.keys.push_back(std::move(k));
   c.make = [](const ScenarioReader& sc, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
     return std::make_unique<EkfEstimator>(ctx.model, ekfOptionsFrom(sc), ctx.fixed_params,
-                                          terrainCompensationOptionsFrom(sc));
+                                          terrainCompensationOptionsFrom(sc),
+                                          gyroHeadingOptionsFrom(sc));
   };
   return c;
 }

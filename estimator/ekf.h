@@ -22,6 +22,7 @@
 #include "engine/ocp/rk4_sensitivity.h"
 #include "estimator/course_initializer.h"
 #include "estimator/estimator_registry.h"
+#include "estimator/gyro_heading.h"
 #include "estimator/terrain_compensation.h"
 #include "vehicle/kinematic_model.h"
 
@@ -87,7 +88,8 @@ class EkfEstimator final : public Estimator {
  public:
   /// @param fixed_params kappa = mu = 1 fixed (the no-adaptation ablation).
   EkfEstimator(const KinematicModel& model, const EkfOptions& options, bool fixed_params,
-               const TerrainCompensationOptions& terrain = TerrainCompensationOptions{});
+               const TerrainCompensationOptions& terrain = TerrainCompensationOptions{},
+               const GyroHeadingOptions& gyro_heading = GyroHeadingOptions{});
 
   std::string name() const override { return "ekf"; }
   Estimate estimate(const Measurement& y) override;
@@ -102,6 +104,7 @@ class EkfEstimator final : public Estimator {
   Ekf ekf_;
   CourseInitializer course_;
   TerrainCompensation terrain_;
+  GyroHeading gyro_heading_;
   bool started_ = false;
   Eigen::Vector2d last_fix_ = Eigen::Vector2d::Zero();
   EstimatorHealth health_;

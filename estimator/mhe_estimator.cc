@@ -5,14 +5,16 @@
 namespace ft {
 
 MheEstimator::MheEstimator(const KinematicModel& model, const MheOptions& options,
-                           bool fixed_params, const TerrainCompensationOptions& terrain)
+                           bool fixed_params, const TerrainCompensationOptions& terrain,
+                           const GyroHeadingOptions& gyro_heading)
     : model_(model),
       options_(options),
       mhe_(model, options, fixed_params),
       course_(options.startup),
       buffer_(options.horizon + 1),
       terrain_(terrain),
-      correction_(options.horizon + 1, Eigen::Vector2d::Zero()) {}
+      correction_(options.horizon + 1, Eigen::Vector2d::Zero()),
+      gyro_heading_(gyro_heading) {}
 
 Estimate MheEstimator::standing(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
@@ -74,6 +76,8 @@ Estimate MheEstimator::estimate(const Measurement& y) {
   e.valid = true;
   last_beta_rad_ = e.x(Ix::beta);
   last_kappa_ = e.p(Ix::p_kappa);
+  e.x(Ix::beta) =
+      gyro_heading_.update(y, e.x(Ix::beta), terrain_.roll_rad(), terrain_.pitch_rad());
   health_.qp_status = static_cast<int>(s.qp_status);
   health_.qp_iterations = s.qp_iterations;
   health_.chi2 = s.chi2;
@@ -142,9 +146,11 @@ EstimatorComponent mheComponent() {
   };
   // clang-format on
   for (KeySpec& k : terrainCompensationKeys()) c.keys.push_back(std::move(k));
+  for (KeySpec& k : gyroHeadingKeys()) c.keys.push_back(std::move(k));
   c.make = [](const ScenarioReader& sc, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
     return std::make_unique<MheEstimator>(ctx.model, mheOptionsFrom(sc), ctx.fixed_params,
-                                          terrainCompensationOptionsFrom(sc));
+                                          terrainCompensationOptionsFrom(sc),
+                                          gyroHeadingOptionsFrom(sc));
   };
   return c;
 }

@@ -12,6 +12,7 @@
 #include "engine/interfaces.h"
 #include "estimator/course_initializer.h"
 #include "estimator/estimator_registry.h"
+#include "estimator/gyro_heading.h"
 #include "estimator/mhe.h"
 #include "estimator/terrain_compensation.h"
 
@@ -21,7 +22,8 @@ class MheEstimator final : public Estimator {
  public:
   /// @param fixed_params kappa = mu = 1 fixed (the no-adaptation ablation).
   MheEstimator(const KinematicModel& model, const MheOptions& options, bool fixed_params,
-               const TerrainCompensationOptions& terrain = TerrainCompensationOptions{});
+               const TerrainCompensationOptions& terrain = TerrainCompensationOptions{},
+               const GyroHeadingOptions& gyro_heading = GyroHeadingOptions{});
 
   std::string name() const override { return "mhe"; }
   Estimate estimate(const Measurement& y) override;
@@ -46,6 +48,7 @@ class MheEstimator final : public Estimator {
   std::vector<Measurement> buffer_;  // ring of the last M + 1 samples before the start
   TerrainCompensation terrain_;
   std::vector<Eigen::Vector2d> correction_;  // the terrain correction c_B of each buffered sample
+  GyroHeading gyro_heading_;
   double last_beta_rad_ = 0.0;  // heading and kappa of the last estimate, for the correction
   double last_kappa_ = 1.0;
   int buffered_ = 0;

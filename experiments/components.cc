@@ -3,6 +3,7 @@
 #include "controller/controller_registry.h"
 #include "controller/implement_lift.h"
 #include "controller/reference_registry.h"
+#include "controller/speed_loop_compensator.h"
 #include "estimator/estimator_registry.h"
 #include "estimator/measurement_guard.h"
 #include "terrain/terrain.h"
@@ -48,6 +49,16 @@ LoopComponents::LoopComponents(const Scenario& sc)
   controller = controllerRegistry()
                    .get(controller_name, "controller")
                    .make(sc, ControllerContext{model, reference, fixed_params});
+  if (sc.getDouble("speed_loop.gain") > 0.0 || sc.getDouble("speed_loop.integral_gain_1ps") > 0.0) {
+    SpeedLoopCompensatorOptions o;
+    o.gain = sc.getDouble("speed_loop.gain");
+    o.integral_gain_1ps = sc.getDouble("speed_loop.integral_gain_1ps");
+    o.max_mps = sc.getDouble("speed_loop.max_mps");
+    o.sample_period_s = sc.getDouble("sample.period_s");
+    o.speed_min_mps = sc.getDouble("nmpc.speed_min_mps");
+    o.speed_max_mps = sc.getDouble("nmpc.speed_max_mps");
+    controller = std::make_unique<SpeedLoopCompensator>(std::move(controller), o);
+  }
   if (sc.getBool("implement.raise_in_headlands")) {
     controller = std::make_unique<ImplementLift>(std::move(controller), reference);
   }

@@ -50,7 +50,10 @@ std::vector<KeySpec> loopKeys() {
     real("start.heading_error_deg", "deg", 20.0, closed(-180, 180), "initial heading error to the reference's direction, positive counter-clockwise"),
 
     real("vehicle.wheelbase_m", "m", 1.4, closed(0.5, 5), "wheelbase l of Eq. 1 (the paper's New Holland TZ25DA)"),
-    flag("implement.raise_in_headlands", false, "the implement is lifted (no draft) while the reference is in a headland turn, as farmers do (off in both stacks: it pays on slopes only, docs/results.md)"),
+    flag("implement.raise_in_headlands", false, "the implement is lifted (no draft) while the reference is in a headland turn, as farmers do (on in stack=fieldtrack)"),
+    real("speed_loop.gain", "-", 0.0, closed(0, 20), "wheel-speed loop compensation, every controller: command added per m/s by which the last interval's wheel speed missed the controller's; 0 = off (the paper's)"),
+    real("speed_loop.integral_gain_1ps", "1/s", 0.0, closed(0, 20), "wheel-speed loop compensation: gain of the misses' integral"),
+    real("speed_loop.max_mps", "m/s", 0.5, closed(0, 5), "wheel-speed loop compensation: bound of the correction"),
 
     real("nmpc.steer_rate_max_degps", "deg/s", 35.0, closed(1, 180), "bound on the steering rate |u2| (every controller)"),
     real("nmpc.steer_angle_max_deg", "deg", 35.0, closed(1, 89), "soft bound on the steering angle |δ| (every controller)"),
@@ -256,6 +259,11 @@ namespace {
 const std::vector<std::pair<std::string, std::string>>& fieldtrackLayer() {
   static const std::vector<std::pair<std::string, std::string>> layer = {
       {"terrain_compensation.enabled", "true"},
+      {"gyro_heading.tau_s", "3"},
+      {"speed_loop.gain", "2"},
+      {"nmpc.weight_u1", "1.25"},
+      {"nmpc.weight_u2", "1.25"},
+      {"implement.raise_in_headlands", "true"},
   };
   return layer;
 }

@@ -90,10 +90,12 @@ std::vector<double> stripEstimateErrors(const RunResult& r) {
   return means;
 }
 
-// Terrain compensation on the paper field: the fieldtrack stack (the paper's plus the
-// compensation) is better on the strips than the paper's on at least 7 of 8 seeds (20 of 20 in
-// docs/results.md), and its median strip mean is at most 0.15 m (measured 0.133 m over 20).
-TEST(ClosedLoopFieldtrackTest, TerrainCompensationBeatsThePaperStackOnTheStrips) {
+// The paper field: the fieldtrack stack (terrain compensation, the gyro's heading, the
+// wheel-speed loop compensation, its tuned NMPC weights, the implement lifted in the turns) is
+// better on the strips than the paper's on at least 7 of 8 seeds (8 of 8 measured), and its median
+// strip mean over seeds 1-8 is at most 0.115 m (measured 0.101 m; 0.092 m over the 20 seeds of a
+// batch in docs/results.md, against 0.166 m for the paper's stack).
+TEST(ClosedLoopFieldtrackTest, FieldtrackStackBeatsThePaperStackOnTheStrips) {
   std::vector<double> paper, fieldtrack;
   int better = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -106,13 +108,14 @@ TEST(ClosedLoopFieldtrackTest, TerrainCompensationBeatsThePaperStackOnTheStrips)
               list(paper).c_str(), list(fieldtrack).c_str(), median(paper), median(fieldtrack),
               better);
   EXPECT_GE(better, 7);
-  EXPECT_LE(median(fieldtrack), 0.15);
+  EXPECT_LE(median(fieldtrack), 0.115);
 }
 
 // The cross slope (terrain.slope = 0.10, strips on the contour, seed 3): the paper's estimate
 // sits h sin(phi) = 0.16 m downhill on every strip, the compensated one within 0.03 m (measured
-// 0.010 m); and with the lateral integral (0.3 /s) and the implement raised in the turns, every
-// strip's mean lateral offset is within the target's +-0.03 m (measured 0.021 m at worst).
+// 0.010 m); and with the lateral integral (0.3 /s; the stack lifts the implement in the turns),
+// every strip's mean lateral offset is within the target's +-0.03 m (measured 0.013 m at worst)
+// and the all-segment mean is at most the target's 0.30 m (measured 0.224 m).
 TEST(ClosedLoopFieldtrackTest, CrossSlopeEstimateAndStripsHoldTheContour) {
   const std::vector<std::pair<std::string, std::string>> slope = {{"terrain.slope", "0.10"}};
   const std::vector<double> paper = stripEstimateErrors(runScenario(scenario("paper", 3, slope)));
@@ -126,14 +129,13 @@ TEST(ClosedLoopFieldtrackTest, CrossSlopeEstimateAndStripsHoldTheContour) {
   EXPECT_LT(worstAbs(comp), 0.03);
 
   const RunResult held = runScenario(scenario(
-      "fieldtrack", 3,
-      {{"terrain.slope", "0.10"},
-       {"nmpc.lateral_integral_gain_1ps", "0.3"},
-       {"implement.raise_in_headlands", "true"}}));
+      "fieldtrack", 3, {{"terrain.slope", "0.10"}, {"nmpc.lateral_integral_gain_1ps", "0.3"}}));
   const std::vector<double> offsets = stripOffsets(held.metrics);
-  std::printf("lateral offset per strip:%s\n", list(offsets).c_str());
+  std::printf("lateral offset per strip:%s\nall-segment mean %.3f m\n", list(offsets).c_str(),
+              held.metrics.time_error_true.all.mean);
   ASSERT_EQ(offsets.size(), 4u);
   EXPECT_LE(worstAbs(offsets), 0.03);
+  EXPECT_LE(held.metrics.time_error_true.all.mean, 0.30);
 }
 
 }  // namespace
