@@ -111,6 +111,35 @@ TEST(ClosedLoopFieldtrackTest, FieldtrackStackBeatsThePaperStackOnTheStrips) {
   EXPECT_LE(median(fieldtrack), 0.115);
 }
 
+// Mud (four-wheel drive), every controller on the fieldtrack stack: the MHE-NMPC, tuned on the
+// paper field, against pure pursuit tuned on mud by `fieldtrack tune` with the same budget (the
+// gains docs/results.md gives). The NMPC is better on the strips on at least 6 of 8 seeds and its
+// median strip mean at least 20 % below pure pursuit's (over the 20 seeds of a batch: better on
+// 19, 0.235 m against 0.339 m).
+TEST(ClosedLoopFieldtrackTest, OnMudTheNmpcBeatsTunedPurePursuitOnTheStrips) {
+  const std::vector<std::pair<std::string, std::string>> mud = {
+      {"soil", "mud"}, {"vehicle.four_wheel_drive", "true"}};
+  std::vector<std::pair<std::string, std::string>> pp = mud;
+  pp.insert(pp.end(), {{"controller", "pure_pursuit"},
+                       {"tracker.steer_gain_1ps", "3.53553"},
+                       {"tracker.progress_gain_1ps", "0.707107"},
+                       {"tracker.lookahead_m", "3"},
+                       {"tracker.lookahead_gain_s", "0.707107"}});
+  std::vector<double> nmpc, pursuit;
+  int better = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    nmpc.push_back(
+        runScenario(scenario("fieldtrack", seed, mud)).metrics.time_error_true.strips.mean);
+    pursuit.push_back(
+        runScenario(scenario("fieldtrack", seed, pp)).metrics.time_error_true.strips.mean);
+    if (nmpc.back() < pursuit.back()) ++better;
+  }
+  std::printf("mud strips nmpc:%s\nmud strips pure pursuit:%s\nmedians %.3f / %.3f m, better on %d\n",
+              list(nmpc).c_str(), list(pursuit).c_str(), median(nmpc), median(pursuit), better);
+  EXPECT_GE(better, 6);
+  EXPECT_LE(median(nmpc), 0.8 * median(pursuit));
+}
+
 // The cross slope (terrain.slope = 0.10, strips on the contour, seed 3): the paper's estimate
 // sits h sin(phi) = 0.16 m downhill on every strip, the compensated one within 0.03 m (measured
 // 0.010 m); and with the lateral integral (0.3 /s; the stack lifts the implement in the turns),
