@@ -83,8 +83,9 @@ void Nmpc::linearize(bool extend) {
     cond_.r0(i) = cond_.Rz(i).col(Ix::x) * (z_[i](Ix::x) - ref_xy_(0, i)) +
                   cond_.Rz(i).col(Ix::y) * (z_[i](Ix::y) - ref_xy_(1, i));
   }
-  // z0 is embedded (fixed in feedback): H is needed for the inputs only.
-  cond_.condense(true);
+  // z0 is embedded (fixed in feedback): H is needed for the inputs only. prepare() mirrors H
+  // as it copies it into the QP.
+  cond_.condense(true, false);
 }
 
 void Nmpc::prepare(bool shift) {
@@ -97,8 +98,14 @@ void Nmpc::prepare(bool shift) {
   linearize(shift);
 
   const int nu = kNu * N_, n = nu + 1;
-  const auto& H = cond_.H();
-  qp_.H.topLeftCorner(nu, nu) = H.bottomRightCorner(nu, nu);
+  // The input block of the condensed H (its lower triangle), mirrored as it is copied.
+  const Eigen::MatrixXd& H = cond_.H();
+  for (int j = 0; j < nu; ++j) {
+    const double* src = H.col(kNz + j).data() + kNz;
+    double* dst = qp_.H.col(j).data();
+    ocp::kernels::copy(dst, src, j, nu);
+    for (int i = j + 1; i < nu; ++i) qp_.H(j, i) = src[i];
+  }
   qp_.H.topLeftCorner(nu, nu).diagonal().array() += options_.levenberg_marquardt;
   qp_.H(n - 1, n - 1) = options_.slack_weight;
   // q0_i(u1) = sqrt(w_u1) (u1_i - u1_hat), so d g / d u1_hat = -w_u1 at every u1 entry.

@@ -44,6 +44,20 @@ inline void addScaled(double* y, const double* c, double v, int lo, int hi) {
   if (i < hi) y[i] += v * c[i];
 }
 
+/// y[i] = x[i] for i in [lo, hi).
+inline void copy(double* y, const double* x, int lo, int hi) {
+  int i = lo;
+  for (; i + 2 <= hi; i += 2) LaneMap(y + i) = ConstLaneMap(x + i);
+  if (i < hi) y[i] = x[i];
+}
+
+/// y[i] *= v for i in [lo, hi).
+inline void scale(double* y, double v, int lo, int hi) {
+  int i = lo;
+  for (; i + 2 <= hi; i += 2) LaneMap(y + i) *= v;
+  if (i < hi) y[i] *= v;
+}
+
 /// y[i] -= v c[i] for i in [lo, hi).
 inline void subScaled(double* y, const double* c, double v, int lo, int hi) {
   int i = lo;

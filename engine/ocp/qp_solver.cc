@@ -154,7 +154,7 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   for (int k = 0; k < n; ++k) {
     double* __restrict y = col(L, k);
     const double* h = H.data() + k * H.outerStride();
-    for (int i = k; i < n; ++i) y[i] = h[i];
+    kernels::copy(y, h, k, n);
     int j = 0;
     for (; j + 4 <= k; j += 4) {
       const double* __restrict c0 = col(L, j);
@@ -175,7 +175,7 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
     const double lkk = std::sqrt(pivot);
     const double inv = 1.0 / lkk;
     y[k] = lkk;
-    for (int i = k + 1; i < n; ++i) y[i] *= inv;
+    kernels::scale(y, inv, k + 1, n);
   }
 
   // J0 = L^{-T}, upper triangular, column by column: row k of L^{-1} is
@@ -202,7 +202,7 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
     }
     for (; j < k; ++j) kernels::subScaled(y, J0 + j * ldj, L[k + j * ld], 0, j + 1);
     const double inv = 1.0 / L[k + k * ld];
-    for (int i = 0; i < k; ++i) y[i] *= inv;
+    kernels::scale(y, inv, 0, k);
     y[k] = inv;
     double* t = J0t + k;
     for (int i = 0; i <= k; ++i) t[i * ldt] = y[i];
