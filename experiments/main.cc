@@ -10,8 +10,8 @@
 #include "experiments/batch.h"
 #include "experiments/batch_plan.h"
 #include "experiments/bench.h"
-#include "experiments/cli.h"
 #include "experiments/budget.h"
+#include "experiments/cli.h"
 #include "experiments/plugin.h"
 #include "experiments/replay.h"
 #include "experiments/report.h"
@@ -71,6 +71,16 @@ void addVideoOptions(CLI::App* app, VideoArgs& a) {
       ->check(CLI::Range(1, 16));
   app->add_flag("!--no-edge-aa", a.options.edge_antialiasing,
                 "skip the edge blend that anti-aliases a 1-sample frame on the CPU");
+  app->add_option("--x264-preset", a.options.x264_preset,
+                  "x264's preset, fastest first: ultrafast, superfast, veryfast, faster, fast, "
+                  "medium, slow, slower, veryslow, placebo (slower: a smaller file)")
+      ->check(CLI::IsMember(
+          std::vector<std::string>(std::begin(ft::kX264Presets), std::end(ft::kX264Presets))))
+      ->capture_default_str();
+  app->add_option("--x264-threads", a.options.x264_threads,
+                  "x264's threads (0 = x264 chooses, 1.5 per core)")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
 }
 
 /// Renders DIR/video.mp4 from the record and says so.
@@ -141,8 +151,9 @@ void add(CLI::App& root, ReplayCommand& c) {
       "tractor's log, docs/outputs.md) into a directory of a run's schema");
   c.app->add_option("log", c.log, "measurement log (CSV)")->required();
   addScenarioOptions(c.app, c.scenario);
-  c.app->add_option("--max-gap", c.options.max_gap_s,
-                    "longest stretch of missing rows filled with invalid-fix samples [s]")
+  c.app
+      ->add_option("--max-gap", c.options.max_gap_s,
+                   "longest stretch of missing rows filled with invalid-fix samples [s]")
       ->check(CLI::Range(0.0, 3600.0));
   c.app->add_option("--out", c.out_dir, "directory to write")->required();
 }

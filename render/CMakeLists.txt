@@ -13,15 +13,15 @@ target_link_libraries(ft_render PUBLIC ft_engine PkgConfig::CAIRO PRIVATE nlohma
 
 # The 3-D scene and the video (docs/design.md, section 12), a library of its own so that the figures
 # need no GL. Linking: OSMesa directly (pkg-config osmesa); libEGL is dlopen'ed at run time
-# (gl_context.h says why), so neither libGL nor libOpenGL is ever linked; of OpenCV only core,
-# imgproc, imgcodecs and videoio (Debian's per-module -dev packages ship no CMake or pkg-config
-# files, hence find_library).
+# (gl_context.h says why), so neither libGL nor libOpenGL is ever linked; of OpenCV only core
+# (cv::Mat; the tests also use imgproc and videoio: Debian's per-module -dev packages ship no
+# CMake or pkg-config files, hence find_library); FFmpeg's libavcodec (libx264), libavformat and
+# libavutil for the encoder (render/video_encoder.h).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libavutil)
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-set(FT_OPENCV_LIBRARIES)
-foreach(module core imgproc imgcodecs videoio)
+foreach(module core imgproc videoio)
   find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
-  list(APPEND FT_OPENCV_LIBRARIES ${OPENCV_${module}_LIBRARY})
 endforeach()
 add_library(ft_video
   field_scene.cc
@@ -33,8 +33,10 @@ add_library(ft_video
   terrain_mesh.cc
   tractor_model.cc
   video.cc
+  video_encoder.cc
   video_overlay.cc
+  yuv420.cc
 )
 target_include_directories(ft_video PUBLIC ${PROJECT_SOURCE_DIR} ${OPENCV_INCLUDE_DIR})
-target_link_libraries(ft_video PUBLIC ft_render ft_terrain ${FT_OPENCV_LIBRARIES}
-                      PRIVATE PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+target_link_libraries(ft_video PUBLIC ft_render ft_terrain ${OPENCV_core_LIBRARY}
+                      PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV ${CMAKE_DL_LIBS})

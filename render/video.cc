@@ -1,8 +1,5 @@
 #include "render/video.h"
 
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -195,6 +192,19 @@ void flipToBgraAntiAliased(const std::uint8_t* rgba, int width, int height, cv::
   }
 }
 
+EncoderOptions encoderOptions(const VideoOptions& o) {
+  const bool single = o.single_thread || environmentSaysSingleThread();
+  EncoderOptions e;
+  e.width_px = o.width_px;
+  e.height_px = o.height_px;
+  e.fps = o.fps;
+  e.preset = o.x264_preset;
+  e.x264_threads = single ? 1 : o.x264_threads;
+  e.threaded = !single;
+  e.queue_frames = o.encoder_queue_frames;
+  return e;
+}
+
 void validate(const VideoOptions& o) {
   for (int v : {o.width_px, o.height_px}) {
     if (v < 16 || v > 8192 || v % 2 != 0) {
@@ -212,6 +222,7 @@ void validate(const VideoOptions& o) {
                                 std::to_string(o.msaa_samples));
   }
   if (!(o.camera_lag_s >= 0.0)) throw std::invalid_argument("video: camera lag must be >= 0 s");
+  validate(encoderOptions(o));  // the preset, x264's threads, the ring
 }
 
 VideoFrameRenderer::VideoFrameRenderer(const Terrain& terrain, const RunTrack& track,
@@ -222,7 +233,6 @@ VideoFrameRenderer::VideoFrameRenderer(const Terrain& terrain, const RunTrack& t
       overlay_((validate(options), options.width_px), options.height_px) {
   if (options_.single_thread || environmentSaysSingleThread()) {
     setenv("LP_NUM_THREADS", "1", 1);  // read by llvmpipe when the context is made
-    cv::setNumThreads(1);
   }
   context_ = createGlContext({options_.backend, options_.width_px, options_.height_px});
   SceneOptions so;
@@ -231,7 +241,6 @@ VideoFrameRenderer::VideoFrameRenderer(const Terrain& terrain, const RunTrack& t
   scene_ = std::make_unique<FieldScene>(*context_, terrain_, so);
   bgra_.create(options_.height_px, options_.width_px, CV_8UC4);
   luma_.resize(static_cast<std::size_t>(options_.width_px) * (options_.height_px + 1));
-  bgr_.create(options_.height_px, options_.width_px, CV_8UC3);
   surface_ =
       cairo_image_surface_create_for_data(bgra_.data, CAIRO_FORMAT_ARGB32, options_.width_px,
                                           options_.height_px, static_cast<int>(bgra_.step[0]));
@@ -301,112 +310,12 @@ const cv::Mat& VideoFrameRenderer::composeFrame(double t_s) {
   return bgra_;
 }
 
-const cv::Mat& VideoFrameRenderer::bgrFrame() {
-  bgrFrame(bgr_);
-  return bgr_;
-}
-
-void VideoFrameRenderer::bgrFrame(cv::Mat& bgr) const {
-  cv::cvtColor(bgra_, bgr, cv::COLOR_BGRA2BGR);
-}
-
-VideoEncoder::VideoEncoder(const std::string& path, int width_px, int height_px, double fps,
-                           bool threaded)
-    : path_(path) {
-  writer_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps,
-               cv::Size(width_px, height_px), true);
-  if (!writer_.isOpened()) {
-    throw std::runtime_error("video: cannot open " + path +
-                             " for H.264 (fourcc avc1) through OpenCV's FFmpeg backend");
-  }
-  for (cv::Mat& m : slots_) m.create(height_px, width_px, CV_8UC3);
-  if (threaded) worker_ = std::thread([this] { work(); });
-}
-
-VideoEncoder::~VideoEncoder() {
-  try {
-    close();
-  } catch (const std::exception&) {  // reported by close() to a caller that asks
-  }
-}
-
-double VideoEncoder::write(cv::Mat& m) {
-  using Clock = std::chrono::steady_clock;
-  const auto a = Clock::now();
-  writer_.write(m);
-  return seconds(a, Clock::now());
-}
-
-void VideoEncoder::work() {
-  int slot = 0;
-  std::unique_lock<std::mutex> lock(mutex_);
-  for (;;) {
-    changed_.wait(lock, [&] { return filled_[slot] || stop_; });
-    if (!filled_[slot]) return;  // stopped, and every queued frame written
-    lock.unlock();
-    bool ok = true;
-    double s = 0.0;
-    try {
-      s = write(slots_[slot]);
-    } catch (const std::exception&) {
-      ok = false;
-    }
-    lock.lock();
-    encode_s_ += s;
-    if (!ok) failed_ = true;
-    filled_[slot] = false;
-    changed_.notify_all();
-    slot ^= 1;
-  }
-}
-
-cv::Mat& VideoEncoder::frame() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [&] { return !filled_[next_]; });
-  if (failed_) throw std::runtime_error("video: cannot write a frame to " + path_);
-  return slots_[next_];
-}
-
-void VideoEncoder::submit() {
-  if (!worker_.joinable()) {
-    encode_s_ += write(slots_[next_]);
-    return;
-  }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    filled_[next_] = true;
-    next_ ^= 1;
-  }
-  changed_.notify_all();
-}
-
-void VideoEncoder::close() {
-  if (closed_) return;
-  closed_ = true;
-  if (worker_.joinable()) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    changed_.notify_all();
-    worker_.join();
-  }
-  writer_.release();
-  if (failed_) throw std::runtime_error("video: cannot write a frame to " + path_);
-}
-
-double VideoEncoder::encodeSeconds() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return encode_s_;
-}
-
 VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const VideoOptions& options,
                       const std::string& path) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   VideoFrameRenderer r(terrain, track, options);
-  VideoEncoder encoder(path, options.width_px, options.height_px, options.fps,
-                       !(options.single_thread || environmentSaysSingleThread()));
+  VideoEncoder encoder(path, encoderOptions(options));
   VideoStats stats;
   stats.renderer = r.context().renderer();
   const double t0 = track.startTime();
@@ -417,9 +326,8 @@ VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const Video
     r.renderScene(t, i == 0 ? 0.0 : 1.0 / options.fps);
     r.finishScene();
     const auto b = Clock::now();
-    r.composeFrame(t);
-    r.bgrFrame(encoder.frame());
-    encoder.submit();
+    const cv::Mat& frame = r.composeFrame(t);
+    encoder.submitBgra(frame.data, static_cast<int>(frame.step[0]));
     const auto c = Clock::now();
     stats.scene_s += seconds(a, b);
     stats.overlay_s += seconds(b, c);

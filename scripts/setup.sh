@@ -8,7 +8,8 @@ packages="build-essential cmake pkg-config git ca-certificates
   libgtest-dev libgmock-dev libbenchmark-dev coinor-libipopt-dev liblapack-dev libblas-dev
   libcairo2-dev fonts-dejavu-core libbullet-dev
   libosmesa6-dev libegl-dev libegl-mesa0
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev
+  libavcodec-dev libavformat-dev libavutil-dev
   slurm-wlm munge
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   clang libclang-rt-14-dev"

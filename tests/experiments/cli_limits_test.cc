@@ -167,6 +167,15 @@ TEST(CliLimits, VideoRejectsANonFinitePositionWithItsLineAndWritesNothing) {
   }
 }
 
+TEST(CliLimits, AnUnknownX264PresetIsRefusedNamingTheOptionAndWritesNothing) {
+  const fs::path recorded = recordedRun("preset_video");
+  const Result video = fieldtrack("video " + recorded.string() + " --x264-preset turbo");
+  EXPECT_NE(video.exit_code, 0) << video.output;
+  EXPECT_NE(video.output.find("--x264-preset"), std::string::npos) << video.output;
+  EXPECT_NE(video.output.find("turbo"), std::string::npos) << video.output;
+  EXPECT_FALSE(holdsVideoFile(recorded));
+}
+
 TEST(CliLimits, FiguresRejectATimeReversedOrTruncatedRecord) {
   const fs::path run = recordedRun("figures");
   const std::string csv = readFile(run / "samples.csv");

@@ -6,10 +6,12 @@ ft_add_test(plot_test USES_STD_REGEX SOURCES plot_test.cc LIBS ft_render ZLIB::Z
 ft_add_test(figures_test SOURCES figures_test.cc LIBS ft_render)
 ft_add_test(batch_figures_test SOURCES batch_figures_test.cc LIBS ft_render)
 # The 3-D scene and the video (render/ft_video).
-ft_add_test(gl_scene_test SOURCES gl_scene_test.cc LIBS ft_video)
+ft_add_test(gl_scene_test SOURCES gl_scene_test.cc LIBS ft_video ${OPENCV_imgproc_LIBRARY})
 ft_add_test(gl_linking_test SOURCES gl_linking_test.cc LIBS ft_video)
 ft_add_test(run_track_test SOURCES run_track_test.cc LIBS ft_video)
-ft_add_test(video_test SOURCES video_test.cc LIBS ft_video)
+ft_add_test(yuv420_test SOURCES yuv420_test.cc LIBS ft_video)
+ft_add_test(video_test SOURCES video_test.cc LIBS ft_video PkgConfig::LIBAV
+            ${OPENCV_videoio_LIBRARY})
 if(FIELDTRACK_BUILD_BENCHMARKS)
   # The video path at 1280x720 (scene alone, overlay, encoding, the whole path); not in CTest.
   find_package(benchmark REQUIRED)

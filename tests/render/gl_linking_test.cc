@@ -1,8 +1,8 @@
 // What the renderer links and loads (docs/design.md, section 12): never libGL or libOpenGL beside
 // OSMesa (every frame would be black and glGetString NULL), no libEGL on the OSMesa path (it is
-// dlopen'ed by the egl backend only), of OpenCV only core, imgproc, imgcodecs and videoio, and
-// llvmpipe (or softpipe) as GL_RENDERER. This binary links ft_video as fieldtrack does and
-// creates only OSMesa contexts.
+// dlopen'ed by the egl backend only), of OpenCV only core (the encoder is libavcodec's, not
+// OpenCV's videoio), libavcodec and libavformat, and llvmpipe (or softpipe) as GL_RENDERER. This
+// binary links ft_video as fieldtrack does and creates only OSMesa contexts.
 
 #include <gtest/gtest.h>
 
@@ -40,7 +40,7 @@ bool anyStartsWith(const std::set<std::string>& libs, const std::string& prefix)
 }
 
 TEST(GlLinking, OsMesaFramesAreDrawnWithoutLibGlOrLibOpenGl) {
-  // The whole frame path, as `fieldtrack video` runs it: scene, overlay, OpenCV conversion.
+  // The frame path, as `fieldtrack video` runs it: scene, then flip and overlay.
   const Terrain terrain(testing::paperField());
   const RunTrack track = testing::circleTrack(1.0);
   VideoOptions o;
@@ -48,8 +48,7 @@ TEST(GlLinking, OsMesaFramesAreDrawnWithoutLibGlOrLibOpenGl) {
   o.height_px = 64;
   VideoFrameRenderer r(terrain, track, o);
   r.renderScene(0.5, 0.0);
-  const cv::Mat& bgr = (r.composeFrame(0.5), r.bgrFrame());
-  const cv::Scalar mean = cv::mean(bgr);
+  const cv::Scalar mean = cv::mean(r.composeFrame(0.5));  // B, G, R, A
   EXPECT_GT(mean[0] + mean[1] + mean[2], 150.0) << "the frame is (nearly) black";
   GlContext* ctx = &r.context();
 
@@ -59,7 +58,8 @@ TEST(GlLinking, OsMesaFramesAreDrawnWithoutLibGlOrLibOpenGl) {
   EXPECT_FALSE(anyStartsWith(libs, "libOpenGL.so")) << "libOpenGL is loaded beside OSMesa";
   EXPECT_FALSE(anyStartsWith(libs, "libEGL.so")) << "libEGL is loaded on the OSMesa path";
   EXPECT_FALSE(anyStartsWith(libs, "libopencv_highgui")) << "OpenCV's highgui is linked";
-  for (const char* m : {"libopencv_core", "libopencv_imgproc", "libopencv_videoio"}) {
+  EXPECT_FALSE(anyStartsWith(libs, "libopencv_videoio")) << "OpenCV's videoio is linked";
+  for (const char* m : {"libopencv_core", "libavcodec", "libavformat"}) {
     EXPECT_TRUE(anyStartsWith(libs, m)) << m << " is not loaded";
   }
   const std::string renderer = ctx->renderer();

@@ -1,15 +1,15 @@
-// The video path on the paper field at 1280x720 (targets: the 3-D scene at >= 60 frames/s,
-// the whole path — scene, overlay, encoding — at >= 25 frames/s). One iteration is one frame;
+// The video path on the paper field at 1280x720 (targets: the 3-D scene and the whole path —
+// scene, overlay, encoding — at >= 60 frames/s). One iteration is one frame;
 // items_per_second is the frame rate; proc_cpu_ms the CPU time of every thread of the process per
 // frame, which a shared machine's load disturbs much less than the wall time. Arguments: backend
-// (0 osmesa, 1 egl), MSAA samples, then as each benchmark says.
+// (0 osmesa, 1 egl), MSAA samples, then as each benchmark says; a preset is an index into
+// kX264Presets (0 ultrafast, 1 superfast, 2 veryfast, 3 faster, 5 medium).
 
 #include <benchmark/benchmark.h>
 
-#include <opencv2/videoio.hpp>
-
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <time.h>
 #include <unistd.h>
@@ -90,53 +90,70 @@ void BM_Scene(benchmark::State& state) {
   state.counters["tiles"] = r.scene().tilesDrawn();
 }
 
-void BM_OverlayAndConversion(benchmark::State& state) {
+void BM_Overlay(benchmark::State& state) {
   Fixture& f = fixture();
   VideoFrameRenderer r(f.terrain, f.track, optionsFor(state, true));
   r.renderScene(60.0, 0.0);
   r.finishScene();
   ProcessCpuCounter cpu(state);
-  for (auto _ : state) {
-    r.composeFrame(60.0);
-    benchmark::DoNotOptimize(r.bgrFrame().data);
-  }
+  for (auto _ : state) benchmark::DoNotOptimize(r.composeFrame(60.0).data);
   state.SetItemsProcessed(state.iterations());
 }
 
+std::string benchPath() {
+  return (std::filesystem::temp_directory_path() /
+          ("ft_video_bench_" + std::to_string(::getpid()) + ".mp4"))
+      .string();
+}
+
+/// The yuv420p conversion and x264 in the loop (no worker), on 25 real frames rendered before
+/// timing starts (so that the encoder sees real motion). Arguments: backend, MSAA, preset, x264
+/// threads (0 = x264 chooses).
 void BM_Encode(benchmark::State& state) {
   Fixture& f = fixture();
   VideoFrameRenderer r(f.terrain, f.track, optionsFor(state));
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("ft_video_bench_" + std::to_string(::getpid()) + ".mp4"))
-                               .string();
-  cv::VideoWriter w(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), kFps,
-                    cv::Size(kWidth, kHeight), true);
-  // Real frames, so that the encoder sees real motion: rendered before timing starts.
   std::vector<cv::Mat> frames;
   for (int k = 0; k < 25; ++k) {
     r.renderScene(frameTime(f.track, k), 1.0 / kFps);
-    r.composeFrame(frameTime(f.track, k));
-    frames.push_back(r.bgrFrame().clone());
+    frames.push_back(r.composeFrame(frameTime(f.track, k)).clone());
   }
+  EncoderOptions e;
+  e.width_px = kWidth;
+  e.height_px = kHeight;
+  e.fps = kFps;
+  e.preset = std::string(kX264Presets[state.range(2)]);
+  e.x264_threads = static_cast<int>(state.range(3));
+  e.threaded = false;
+  const std::string path = benchPath();
+  VideoEncoder encoder(path, e);
   long i = 0;
   {
     ProcessCpuCounter cpu(state);
-    for (auto _ : state) w.write(frames[static_cast<std::size_t>(i++ % 25)]);
+    for (auto _ : state) {
+      const cv::Mat& m = frames[static_cast<std::size_t>(i++ % 25)];
+      encoder.submitBgra(m.data, static_cast<int>(m.step[0]));
+    }
+    encoder.close();  // the frames x264 still holds count too
   }
   state.SetItemsProcessed(state.iterations());
-  w.release();
+  state.SetLabel(e.preset);
   std::filesystem::remove(path);
 }
 
-/// Scene, overlay and encoding as writeVideo does them; the fourth argument 1 encodes on the
-/// VideoEncoder's worker thread (overlapping the next frame's rendering), 0 in the loop.
+/// Scene, overlay and encoding as writeVideo does them. Arguments: backend, MSAA, the edge blend,
+/// the encoder's worker (1: overlapping the next frame's rendering, 0: in the loop), preset, x264
+/// threads, frames in the encoder's ring.
 void BM_WholePath(benchmark::State& state) {
   Fixture& f = fixture();
-  VideoFrameRenderer r(f.terrain, f.track, optionsFor(state, true));
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("ft_video_bench_" + std::to_string(::getpid()) + ".mp4"))
-                               .string();
-  VideoEncoder encoder(path, kWidth, kHeight, kFps, state.range(3) == 1);
+  VideoOptions o = optionsFor(state, true);
+  o.x264_preset = std::string(kX264Presets[state.range(4)]);
+  o.x264_threads = static_cast<int>(state.range(5));
+  o.encoder_queue_frames = static_cast<int>(state.range(6));
+  VideoFrameRenderer r(f.terrain, f.track, o);
+  EncoderOptions e = encoderOptions(o);
+  e.threaded = state.range(3) == 1;
+  const std::string path = benchPath();
+  VideoEncoder encoder(path, e);
   long i = 0;
   {
     ProcessCpuCounter cpu(state);
@@ -144,18 +161,19 @@ void BM_WholePath(benchmark::State& state) {
       const double t = frameTime(f.track, i++);
       r.renderScene(t, 1.0 / kFps);
       r.finishScene();
-      r.composeFrame(t);
-      r.bgrFrame(encoder.frame());
-      encoder.submit();
+      const cv::Mat& m = r.composeFrame(t);
+      encoder.submitBgra(m.data, static_cast<int>(m.step[0]));
     }
+    encoder.close();
   }
   state.SetItemsProcessed(state.iterations());
-  encoder.close();
+  state.SetLabel(o.x264_preset);
   std::filesystem::remove(path);
 }
 
-// The defaults (1 sample, the edge blend, encoding on its thread) first, then the alternatives
-// (4 samples, no blend, encoding in the loop) for the ratio in one run.
+// The defaults (1 sample, the edge blend, encoding on its thread at superfast) first, then the
+// alternatives (other presets, x264 threads, the ring's size, no worker, 4 samples, EGL) for the
+// ratio in one run.
 BENCHMARK(BM_Scene)
     ->Args({0, 1})
     ->Args({0, 2})
@@ -163,18 +181,32 @@ BENCHMARK(BM_Scene)
     ->Args({1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_OverlayAndConversion)
+BENCHMARK(BM_Overlay)
     ->Args({0, 1, 1})
     ->Args({0, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_Encode)->Args({0, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_WholePath)
-    ->Args({0, 1, 1, 1})
+BENCHMARK(BM_Encode)
     ->Args({0, 1, 1, 0})
-    ->Args({0, 4, 0, 0})
-    ->Args({0, 4, 0, 1})
-    ->Args({1, 1, 1, 1})
+    ->Args({0, 1, 0, 0})
+    ->Args({0, 1, 2, 0})
+    ->Args({0, 1, 3, 0})
+    ->Args({0, 1, 5, 0})
+    ->Args({0, 1, 1, 1})
+    ->Args({0, 1, 1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_WholePath)
+    ->Args({0, 1, 1, 1, 1, 0, 2})
+    ->Args({0, 1, 1, 1, 0, 0, 2})
+    ->Args({0, 1, 1, 1, 2, 0, 2})
+    ->Args({0, 1, 1, 1, 5, 0, 2})
+    ->Args({0, 1, 1, 1, 1, 1, 2})
+    ->Args({0, 1, 1, 1, 1, 2, 2})
+    ->Args({0, 1, 1, 1, 1, 0, 1})
+    ->Args({0, 1, 1, 1, 1, 0, 4})
+    ->Args({0, 1, 1, 0, 1, 0, 2})
+    ->Args({1, 1, 1, 1, 1, 0, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
