@@ -72,8 +72,7 @@ void addVideoOptions(CLI::App* app, VideoArgs& a) {
   app->add_flag("!--no-edge-aa", a.options.edge_antialiasing,
                 "skip the edge blend that anti-aliases a 1-sample frame on the CPU");
   app->add_option("--x264-preset", a.options.x264_preset,
-                  "x264's preset, fastest first: ultrafast, superfast, veryfast, faster, fast, "
-                  "medium, slow, slower, veryslow, placebo (slower: a smaller file)")
+                  "x264's preset (a slower one writes a smaller file)")
       ->check(CLI::IsMember(
           std::vector<std::string>(std::begin(ft::kX264Presets), std::end(ft::kX264Presets))))
       ->capture_default_str();

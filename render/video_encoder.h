@@ -42,9 +42,9 @@ struct EncoderOptions {
   int width_px = 1280;  ///< [px], even
   int height_px = 720;  ///< [px], even
   double fps = 25.0;    ///< frames per second, in (0, 240]
-  /// x264's speed/size trade-off, one of kX264Presets. At 1280x720 on 2 cores: medium 26 ms a
-  /// frame; the default is measured in docs/results.md.
-  std::string preset = "superfast";
+  /// x264's speed/size trade-off, one of kX264Presets; the default is the fastest, the one with
+  /// which the whole path reaches 60 frames/s at 1280x720 on 2 cores (docs/results.md).
+  std::string preset = "ultrafast";
   /// x264's threads; 0 lets x264 choose (1.5 per core).
   int x264_threads = 0;
   /// Encode on a worker thread (true) or inside submitBgra (false, for a process whose every core

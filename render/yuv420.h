@@ -5,8 +5,8 @@
 //   Cb = 128 + (-38 R -  74 G + 112 B) / 256
 //   Cr = 128 + (112 R -  94 G -  18 B) / 256,
 // rounded to nearest, Cb and Cr from the mean of each 2x2 block's R, G, B. Alpha is ignored.
-// Written here rather than taken from libswscale: the two passes below vectorise and take 0.7 ms
-// a 1280x720 frame where sws_scale takes 2.2 ms (docs/results.md).
+// Written here rather than taken from libswscale: the two passes below vectorise and take 0.8 ms
+// of CPU a 1280x720 frame where sws_scale takes 3.0 ms (docs/results.md).
 
 #include <cstdint>
 

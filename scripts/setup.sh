@@ -9,7 +9,7 @@ packages="build-essential cmake pkg-config git ca-certificates
   libcairo2-dev fonts-dejavu-core libbullet-dev
   libosmesa6-dev libegl-dev libegl-mesa0
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev
-  libavcodec-dev libavformat-dev libavutil-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   slurm-wlm munge
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   clang libclang-rt-14-dev"

@@ -14,8 +14,11 @@ ft_add_test(video_test SOURCES video_test.cc LIBS ft_video PkgConfig::LIBAV
             ${OPENCV_videoio_LIBRARY})
 if(FIELDTRACK_BUILD_BENCHMARKS)
   # The video path at 1280x720 (scene alone, overlay, encoding, the whole path); not in CTest.
+  # libswscale only to time the conversion render/yuv420.h replaces.
   find_package(benchmark REQUIRED)
+  pkg_check_modules(SWSCALE REQUIRED IMPORTED_TARGET libswscale)
   add_executable(video_bench video_bench.cc)
-  target_link_libraries(video_bench PRIVATE ft_video benchmark::benchmark)
+  target_link_libraries(video_bench PRIVATE ft_video benchmark::benchmark PkgConfig::LIBAV
+                        PkgConfig::SWSCALE)
   target_include_directories(video_bench PRIVATE ${PROJECT_SOURCE_DIR})
 endif()

@@ -7,6 +7,11 @@
 
 #include <benchmark/benchmark.h>
 
+extern "C" {
+#include <libavutil/frame.h>
+#include <libswscale/swscale.h>
+}
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,6 +20,7 @@
 #include <unistd.h>
 
 #include "render/video.h"
+#include "render/yuv420.h"
 #include "tests/render/video_test_support.h"
 
 namespace ft {
@@ -100,6 +106,37 @@ void BM_Overlay(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+/// BGRA to yuv420p of one composed frame: argument 0 render/yuv420.h, 1 libswscale (bilinear,
+/// the conversion render/yuv420.h replaces).
+void BM_Yuv420(benchmark::State& state) {
+  Fixture& f = fixture();
+  VideoFrameRenderer r(f.terrain, f.track, optionsFor(state));
+  r.renderScene(60.0, 0.0);
+  const cv::Mat& m = r.composeFrame(60.0);
+  AVFrame* out = av_frame_alloc();
+  out->format = AV_PIX_FMT_YUV420P;
+  out->width = kWidth;
+  out->height = kHeight;
+  if (av_frame_get_buffer(out, 0) < 0) state.SkipWithError("cannot allocate a frame");
+  SwsContext* sws = sws_getContext(kWidth, kHeight, AV_PIX_FMT_BGRA, kWidth, kHeight,
+                                   AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr);
+  const std::uint8_t* src[1] = {m.data};
+  const int src_stride[1] = {static_cast<int>(m.step[0])};
+  for (auto _ : state) {
+    if (state.range(2) == 0) {
+      bgraToYuv420(m.data, src_stride[0], kWidth, kHeight,
+                   {out->data[0], out->data[1], out->data[2], out->linesize[0], out->linesize[1],
+                    out->linesize[2]});
+    } else {
+      sws_scale(sws, src, src_stride, 0, kHeight, out->data, out->linesize);
+    }
+    benchmark::DoNotOptimize(out->data[0][0]);
+  }
+  state.SetItemsProcessed(state.iterations());
+  sws_freeContext(sws);
+  av_frame_free(&out);
+}
+
 std::string benchPath() {
   return (std::filesystem::temp_directory_path() /
           ("ft_video_bench_" + std::to_string(::getpid()) + ".mp4"))
@@ -107,8 +144,8 @@ std::string benchPath() {
 }
 
 /// The yuv420p conversion and x264 in the loop (no worker), on 25 real frames rendered before
-/// timing starts (so that the encoder sees real motion). Arguments: backend, MSAA, preset, x264
-/// threads (0 = x264 chooses).
+/// timing starts (so that the encoder sees real motion), the frames x264 still holds at the end
+/// included. Arguments: backend, MSAA, preset, x264 threads (0 = x264 chooses).
 void BM_Encode(benchmark::State& state) {
   Fixture& f = fixture();
   VideoFrameRenderer r(f.terrain, f.track, optionsFor(state));
@@ -171,7 +208,7 @@ void BM_WholePath(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 
-// The defaults (1 sample, the edge blend, encoding on its thread at superfast) first, then the
+// The defaults (1 sample, the edge blend, encoding on its thread at ultrafast) first, then the
 // alternatives (other presets, x264 threads, the ring's size, no worker, 4 samples, EGL) for the
 // ratio in one run.
 BENCHMARK(BM_Scene)
@@ -186,9 +223,14 @@ BENCHMARK(BM_Overlay)
     ->Args({0, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_Yuv420)
+    ->Args({0, 1, 0})
+    ->Args({0, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_Encode)
-    ->Args({0, 1, 1, 0})
     ->Args({0, 1, 0, 0})
+    ->Args({0, 1, 1, 0})
     ->Args({0, 1, 2, 0})
     ->Args({0, 1, 3, 0})
     ->Args({0, 1, 5, 0})
@@ -197,16 +239,15 @@ BENCHMARK(BM_Encode)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_WholePath)
-    ->Args({0, 1, 1, 1, 1, 0, 2})
     ->Args({0, 1, 1, 1, 0, 0, 2})
+    ->Args({0, 1, 1, 1, 1, 0, 2})
     ->Args({0, 1, 1, 1, 2, 0, 2})
     ->Args({0, 1, 1, 1, 5, 0, 2})
-    ->Args({0, 1, 1, 1, 1, 1, 2})
-    ->Args({0, 1, 1, 1, 1, 2, 2})
-    ->Args({0, 1, 1, 1, 1, 0, 1})
-    ->Args({0, 1, 1, 1, 1, 0, 4})
-    ->Args({0, 1, 1, 0, 1, 0, 2})
-    ->Args({1, 1, 1, 1, 1, 0, 2})
+    ->Args({0, 1, 1, 1, 0, 1, 2})
+    ->Args({0, 1, 1, 1, 0, 0, 1})
+    ->Args({0, 1, 1, 1, 0, 0, 4})
+    ->Args({0, 1, 1, 0, 0, 0, 2})
+    ->Args({1, 1, 1, 1, 0, 0, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
