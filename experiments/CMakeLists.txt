@@ -4,6 +4,7 @@ add_library(ft_experiments
   batch_progress.cc
   batch_summary.cc
   bench.cc
+  bench_pair.cc
   bootstrap.cc
   budget.cc
   components.cc

@@ -10,6 +10,7 @@
 #include "experiments/batch.h"
 #include "experiments/batch_plan.h"
 #include "experiments/bench.h"
+#include "experiments/bench_pair.h"
 #include "experiments/cli.h"
 #include "experiments/budget.h"
 #include "experiments/plugin.h"
@@ -164,7 +165,20 @@ struct BenchCommand {
   ScenarioArgs scenario;
   bool json = false;
   int samples = 1000;
+  std::string pair;  ///< the other fieldtrack executable; empty: time this one in-process
+  int rounds = 5;
 };
+
+/// The scenario options as given, for a child `bench` that must time the same problem.
+std::vector<std::string> scenarioArgv(const ScenarioArgs& a) {
+  std::vector<std::string> v;
+  for (const std::string& p : a.plugins) v.insert(v.end(), {"--plugin", p});
+  if (!a.file.empty()) v.push_back(a.file);
+  if (!a.preset.empty()) v.insert(v.end(), {"--preset", a.preset});
+  for (const std::string& s : a.sets) v.insert(v.end(), {"--set", s});
+  if (a.seed_option != nullptr && a.seed_option->count() > 0) v.insert(v.end(), {"--seed", a.seed});
+  return v;
+}
 
 void add(CLI::App& root, BenchCommand& c) {
   c.app = root.add_subcommand("bench", "solver phase timings on the paper's problem");
@@ -172,9 +186,34 @@ void add(CLI::App& root, BenchCommand& c) {
   c.app->add_flag("--json", c.json, "print one JSON object");
   c.app->add_option("--samples", c.samples, "closed-loop samples to time (at least)")
       ->check(CLI::Range(1, 10000000));
+  auto* pair = c.app->add_option("--pair", c.pair,
+                                 "another fieldtrack executable: time both, alternating, and "
+                                 "print the ratios this/other (medians over the rounds)")
+                   ->check(CLI::ExistingFile);
+  c.app->add_option("--rounds", c.rounds, "rounds of --pair (each runs both once)")
+      ->check(CLI::Range(1, 1000))
+      ->needs(pair);
 }
 
 int execute(const BenchCommand& c) {
+  if (!c.pair.empty()) {
+    // Both sides are child processes, so neither has the other's warm caches or heap.
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+    if (self.filename().string().rfind("python", 0) == 0) {
+      std::cerr << "fieldtrack bench --pair: run it from the fieldtrack executable, not from "
+                   "python3 -m fieldtrack (A is the running executable)\n";
+      return 2;
+    }
+    ft::BenchPairOptions o;
+    o.binary_a = self.string();
+    o.binary_b = std::filesystem::absolute(c.pair).string();
+    o.bench_args = scenarioArgv(c.scenario);
+    o.bench_args.insert(o.bench_args.end(), {"--samples", std::to_string(c.samples)});
+    o.rounds = c.rounds;
+    const auto j = ft::benchPair(o);
+    std::cout << (c.json ? j.dump(2) + "\n" : ft::benchPairReport(j));
+    return 0;
+  }
   const auto j = ft::benchPhases(resolveScenario(c.scenario), c.samples);
   std::cout << (c.json ? j.dump(2) + "\n" : ft::benchReport(j));
   return 0;

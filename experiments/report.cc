@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace ft {
 namespace {
@@ -68,6 +69,19 @@ std::string benchReport(const nlohmann::ordered_json& j) {
   std::string s = j["fieldtrack_version"].get<std::string>() + ", " +
                   std::to_string(j["samples"].get<std::size_t>()) + " closed-loop samples\n";
   s += timingTable(j["timing_us"]);
+  // Not in the paper's table: the latency from the measurement to the command, and the whole
+  // sample's solver time.
+  const std::pair<const char*, const char*> extra[] = {
+      {"combined_feedback", "combined feedback"}, {"whole_step", "whole step"}};
+  for (const auto& [name, label] : extra) {
+    if (!j["timing_us"].contains(name)) continue;
+    const auto& t = j["timing_us"][name];
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "  %-22s %8.2f %8.2f %8.2f %8.2f\n", label,
+                  t["mean"].get<double>(), t["p50"].get<double>(), t["p99"].get<double>(),
+                  t["max"].get<double>());
+    s += buf;
+  }
   return s;
 }
 

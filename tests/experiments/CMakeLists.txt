@@ -1,6 +1,7 @@
 # Tests of experiments/.
 ft_add_test(scenario_test SOURCES scenario_test.cc LIBS ft_experiments)
 ft_add_test(metrics_test SOURCES metrics_test.cc LIBS ft_experiments)
+ft_add_test(bench_pair_test SOURCES bench_pair_test.cc LIBS ft_experiments)
 ft_add_test(closed_loop_kinematic_test SOURCES closed_loop_kinematic_test.cc LIBS ft_experiments
             LABELS accuracy)
 ft_add_test(cli_test SOURCES cli_test.cc LIBS ft_experiments nlohmann_json::nlohmann_json)

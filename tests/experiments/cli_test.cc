@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -137,6 +138,66 @@ TEST(Cli, BenchJsonHasTheNmpcPhases) {
   for (const char* p : {"nmpc_preparation", "nmpc_feedback"})
     for (const char* q : {"mean", "p50", "p99", "max"})
       EXPECT_TRUE(j["timing_us"][p].contains(q)) << p << "." << q;
+}
+
+TEST(Cli, BenchJsonHasTheWholeStepAndOrderedQuantiles) {
+  const Result r = fieldtrack("bench --json --samples 200");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  const auto& t = j["timing_us"];
+  ASSERT_TRUE(t.contains("whole_step")) << t.dump();
+  for (const auto& [phase, s] : t.items()) {
+    for (const char* q : {"p50", "p99", "max"}) ASSERT_TRUE(s.contains(q)) << phase << "." << q;
+    EXPECT_LE(s["p50"].get<double>(), s["p99"].get<double>()) << phase;
+    EXPECT_LE(s["p99"].get<double>(), s["max"].get<double>()) << phase;
+  }
+  // The whole step is the sum of the four phases of each sample: its mean is the sum of theirs,
+  // and each of its order statistics is at least that of any one phase.
+  double sum_of_means = 0;
+  for (const char* p : {"mhe_preparation", "mhe_estimation", "nmpc_preparation", "nmpc_feedback"})
+    sum_of_means += t[p]["mean"].get<double>();
+  EXPECT_NEAR(t["whole_step"]["mean"].get<double>(), sum_of_means, 1e-9 * sum_of_means);
+  for (const char* q : {"p50", "p99", "max"})
+    EXPECT_GE(t["whole_step"][q].get<double>(), t["combined_feedback"][q].get<double>()) << q;
+  const auto& g = j["combined_feedback_by_gps_us"];
+  EXPECT_EQ(g["valid_samples"].get<std::size_t>() + g["invalid_samples"].get<std::size_t>(),
+            j["samples"].get<std::size_t>());
+}
+
+TEST(Cli, BenchPairOfTheSameBinaryRunsBothSidesAlternately) {
+  const Result r = fieldtrack(std::string("bench --json --samples 100 --rounds 3 --pair ") +
+                              FIELDTRACK_EXE);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["rounds"].get<int>(), 3);
+  ASSERT_EQ(j["per_round"].size(), 3u);
+  const char* orders[] = {"ab", "ba", "ab"};
+  for (int k = 0; k < 3; ++k) {
+    const auto& round = j["per_round"][k];
+    EXPECT_EQ(round["order"].get<std::string>(), orders[k]);
+    EXPECT_GE(round["a_samples"].get<int>(), 100) << k;
+    EXPECT_EQ(round["a_samples"].get<int>(), round["b_samples"].get<int>()) << k;
+  }
+  for (const char* p : {"mhe_preparation", "mhe_estimation", "nmpc_preparation", "nmpc_feedback",
+                        "combined_feedback", "whole_step"}) {
+    ASSERT_TRUE(j["ratio_a_over_b_median"].contains(p)) << p;
+    for (const char* q : {"mean", "p50", "p99", "max"}) {
+      const double ratio = j["ratio_a_over_b_median"][p][q]["ratio"].get<double>();
+      EXPECT_TRUE(std::isfinite(ratio) && ratio > 0) << p << "." << q << " = " << ratio;
+    }
+  }
+}
+
+TEST(Cli, BenchRoundsWithoutPairIsAnError) {
+  const Result r = fieldtrack("bench --rounds 3");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--pair"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BenchPairWithAMissingBinaryIsAnError) {
+  const Result r = fieldtrack("bench --pair /nonexistent/fieldtrack");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/fieldtrack"), std::string::npos) << r.output;
 }
 
 }  // namespace
