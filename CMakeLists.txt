@@ -40,6 +40,19 @@ endif()
 # (docs/design.md, section 10).
 if(FIELDTRACK_NATIVE)
   add_compile_options(-march=native)
+  # GCC 12's own AVX-512 headers self-initialize the result of _mm256_undefined_pd() (__Y = __Y),
+  # and -Wmaybe-uninitialized reports it wherever Eigen's AVX-512 reductions are inlined: GCC bug
+  # 105593, fixed for GCC 13. Only there is that warning left a warning rather than an error; the
+  # portable build, which CI builds and tests, keeps it an error for our own code.
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-march=native")
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                            FIELDTRACK_NATIVE_HAS_AVX512F)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(FIELDTRACK_NATIVE_HAS_AVX512F AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+     AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
 endif()
 
 find_package(PkgConfig REQUIRED)

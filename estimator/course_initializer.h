@@ -51,4 +51,31 @@ inline Eigen::Vector2d rearAxleFromAntenna(const Eigen::Vector2d& antenna_W_m, d
   return antenna_W_m + antenna_offset_m * Eigen::Vector2d(std::cos(beta_rad), std::sin(beta_rad));
 }
 
+/// The state of a start from a fix: the rear axle from the antenna position `antenna_W_m`, the
+/// heading `beta_rad` and the steering angle `delta_rad`.
+///
+/// Written element by element: a comma initializer that starts with a 2-vector and goes on with
+/// scalars makes GCC 12 at -O3 -mavx2 warn -Warray-bounds about a 4-wide load it never executes
+/// (the native build's -Werror turned that into an error).
+inline StateVec stateFromFix(const Eigen::Vector2d& antenna_W_m, double beta_rad, double delta_rad,
+                             double antenna_offset_m) {
+  const Eigen::Vector2d p_W = rearAxleFromAntenna(antenna_W_m, beta_rad, antenna_offset_m);
+  StateVec x;
+  x(Ix::x) = p_W.x();
+  x(Ix::y) = p_W.y();
+  x(Ix::beta) = beta_rad;
+  x(Ix::delta) = delta_rad;
+  return x;
+}
+
+/// stateFromFix() augmented with kappa = mu = 1 (no slip, full steering authority).
+inline AugVec augStateFromFix(const Eigen::Vector2d& antenna_W_m, double beta_rad,
+                              double delta_rad, double antenna_offset_m) {
+  AugVec z;
+  z.head<kNx>() = stateFromFix(antenna_W_m, beta_rad, delta_rad, antenna_offset_m);
+  z(Ix::kappa) = 1.0;
+  z(Ix::mu) = 1.0;
+  return z;
+}
+
 }  // namespace ft

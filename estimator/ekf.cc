@@ -88,17 +88,15 @@ Estimate EkfEstimator::estimate(const Measurement& y) {
     if (!course_.add(y)) {
       const double beta = options_.startup.heading_guess_rad;
       Estimate e;
-      e.x << rearAxleFromAntenna(last_fix_, beta, model_.antenna_offset_m()), beta, y.delta_rad;
+      e.x = stateFromFix(last_fix_, beta, y.delta_rad, model_.antenna_offset_m());
       e.u1_hat_mps = y.u1_mps;
       e.valid = false;
       health_ = EstimatorHealth{};
       return e;
     }
     const double beta = course_.heading_rad();
-    AugVec z0;
-    z0 << rearAxleFromAntenna(TerrainCompensation::apply(y.gps_W_m, c_B, beta), beta,
-                              model_.antenna_offset_m()),
-        beta, y.delta_rad, 1.0, 1.0;
+    const AugVec z0 = augStateFromFix(TerrainCompensation::apply(y.gps_W_m, c_B, beta), beta,
+                                      y.delta_rad, model_.antenna_offset_m());
     const MatZZ P0 = options_.prior_sigma.cwiseAbs2().asDiagonal();
     ekf_.initialize(z0, P0);
     started_ = true;

@@ -18,7 +18,7 @@ Estimate MheEstimator::standing(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
   const double beta = options_.startup.heading_guess_rad;
   Estimate e;
-  e.x << rearAxleFromAntenna(last_fix_, beta, model_.antenna_offset_m()), beta, y.delta_rad;
+  e.x = stateFromFix(last_fix_, beta, y.delta_rad, model_.antenna_offset_m());
   e.p = ParamVec::Ones();
   e.u1_hat_mps = y.u1_mps;
   e.valid = false;
@@ -34,10 +34,9 @@ void MheEstimator::startWindow() {
   while (!buffer_[first].gps_valid) first = (first + 1) % size;
   const Measurement& y0 = buffer_[first];
   const double beta = course_.heading_rad();
-  AugVec z0;
-  z0 << rearAxleFromAntenna(TerrainCompensation::apply(y0.gps_W_m, correction_[first], beta), beta,
-                            model_.antenna_offset_m()),
-      beta, y0.delta_rad, 1.0, 1.0;
+  const AugVec z0 =
+      augStateFromFix(TerrainCompensation::apply(y0.gps_W_m, correction_[first], beta), beta,
+                      y0.delta_rad, model_.antenna_offset_m());
   const MatZZ P0_root = options_.prior_sigma.cwiseInverse().asDiagonal();
   mhe_.start(z0, z0, P0_root);
   for (int k = first;; k = (k + 1) % size) {

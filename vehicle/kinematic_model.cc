@@ -103,8 +103,12 @@ void KinematicModel::hStateWithJacobian(const AugVec& z, Vec3& h, MatYZ& J_h_z) 
 }
 
 Eigen::Matrix<double, 5, 1> KinematicModel::h(const AugVec& z, const ControlVec& u) const {
+  // Not a comma initializer: a 3-vector followed by scalars makes GCC 12 at -O3 -mavx2 warn
+  // -Warray-bounds about a 4-wide load it never executes (estimator/course_initializer.h).
   Eigen::Matrix<double, 5, 1> y;
-  y << hState(z), u(Ix::u1), u(Ix::u2);
+  y.head<kNyState>() = hState(z);
+  y(kNyState) = u(Ix::u1);
+  y(kNyState + 1) = u(Ix::u2);
   return y;
 }
 
