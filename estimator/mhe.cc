@@ -26,6 +26,8 @@ Mhe::Mhe(const KinematicModel& model, const MheOptions& options, bool fixed_para
       integrator_(model_, options.sample_period_s, options.integrator_steps),
       cond_(options.horizon),
       qp_solver_(kNz + kNu * options.horizon, 0, ocp::QpOptions{options.max_qp_iterations}),
+      qp_solver_gps_lost_(kNz + kNu * options.horizon, 0,
+                          ocp::QpOptions{options.max_qp_iterations}),
       z_(options.horizon + 1, AugVec::Zero()),
       u_(options.horizon, ControlVec::Zero()),
       ys_(options.horizon + 1, Vec3::Zero()),
@@ -146,6 +148,20 @@ void Mhe::finishPreparation() {
   }
   linearize();
   assemble();
+  // GPS dropouts last several samples: after an invalid fix the next one is likely invalid too,
+  // and its Hessian is factorized here rather than in the estimation phase, whose tail it set.
+  if (prepared_ && n > 0 && !valid_[n - 1]) factorizeWithoutFix(n);
+}
+
+void Mhe::factorizeWithoutFix(int n) {
+  const auto& Jn = cond_.J(n);
+  H_fb_ = H_;
+  for (int r = 0; r < 2; ++r) {
+    jrow_ = Jn.row(r).transpose();
+    for (int c = 0; c < jrow_.size(); ++c) H_fb_.col(c) -= jrow_(c) * jrow_;
+  }
+  gps_lost_status_ = qp_solver_gps_lost_.factorize(H_fb_);
+  gps_lost_factorized_ = true;
 }
 
 void Mhe::linearize() {
@@ -204,6 +220,7 @@ void Mhe::assemble() {
   setBounds(fixed_params_ || standing_ || outage, outage);
   prepared_ = qp_solver_.factorize(H_) == ocp::QpStatus::kOptimal;
   if (!prepared_) stats_.qp_status = qp_solver_.stats().status;
+  gps_lost_factorized_ = false;  // a new H_
 }
 
 void Mhe::setBounds(bool hold_params, bool hold_pose) {
@@ -223,13 +240,13 @@ void Mhe::setBounds(bool hold_params, bool hold_pose) {
   }
 }
 
-bool Mhe::solveQp(const Eigen::VectorXd& g, Eigen::VectorXd& w) {
-  const ocp::QpStatus status = qp_solver_.solve(g, lb_, ub_, A_empty_, bA_empty_, bA_empty_);
+bool Mhe::solveQp(ocp::DenseQpSolver& solver, const Eigen::VectorXd& g, Eigen::VectorXd& w) {
+  const ocp::QpStatus status = solver.solve(g, lb_, ub_, A_empty_, bA_empty_, bA_empty_);
   stats_.qp_status = status;
-  stats_.qp_iterations = qp_solver_.stats().iterations;
-  stats_.active_constraints = qp_solver_.stats().active_constraints;
-  if (status != ocp::QpStatus::kOptimal || !qp_solver_.x().allFinite()) return false;
-  w = qp_solver_.x();
+  stats_.qp_iterations = solver.stats().iterations;
+  stats_.active_constraints = solver.stats().active_constraints;
+  if (status != ocp::QpStatus::kOptimal || !solver.x().allFinite()) return false;
+  w = solver.x();
   // A held p stays bit-exact (the equality bounds hold it only to rounding).
   if (hold_params_) w.segment<kNp>(Ix::kappa).setZero();
   if (hold_pose_) w.segment<3>(Ix::x).setZero();
@@ -239,6 +256,7 @@ bool Mhe::solveQp(const Eigen::VectorXd& g, Eigen::VectorXd& w) {
 bool Mhe::feedback(const Vec3& y_state, bool gps_valid, const ControlVec& y_input) {
   const int n = n_;
   stats_.refactorized = false;
+  stats_.gps_lost_prepared = gps_lost_factorized_;
   stats_.fallback = false;
   g_fb_ = g_;
   double chi2 = chi2_prep_;
@@ -255,20 +273,22 @@ bool Mhe::feedback(const Vec3& y_state, bool gps_valid, const ControlVec& y_inpu
       chi2 += (rlin_new_(r) + dr) * (rlin_new_(r) + dr) - rlin_new_(r) * rlin_new_(r);
     }
     if (!gps_valid) {
-      // The invalid fix's two rows leave the cost: downdate the Hessian and refactor.
-      H_fb_ = H_;
+      // The invalid fix's two rows leave the cost: the gradient here, the Hessian downdated and
+      // factorized in the preparation during an outage, else here.
       for (int r = 0; r < 2; ++r) {
         jrow_ = Jn.row(r).transpose();
         g_fb_ -= rlin_new_(r) * jrow_;
         chi2 -= rlin_new_(r) * rlin_new_(r);
-        for (int c = 0; c < jrow_.size(); ++c) H_fb_.col(c) -= jrow_(c) * jrow_;
       }
-      stats_.refactorized = true;
+      if (!gps_lost_factorized_) {
+        factorizeWithoutFix(n);
+        stats_.refactorized = true;
+      }
       // The bounds are the feedback's own: re-decide whether p is held with this fix missing.
       const bool outage = gps_fixes_ - 1 < options_.min_gps_fraction * (n + 1);
       setBounds(fixed_params_ || standing_ || outage, outage);
-      ok = qp_solver_.factorize(H_fb_) == ocp::QpStatus::kOptimal;
-      if (!ok) stats_.qp_status = qp_solver_.stats().status;
+      ok = gps_lost_status_ == ocp::QpStatus::kOptimal;
+      if (!ok) stats_.qp_status = qp_solver_gps_lost_.stats().status;
     }
     if (n > 0) {
       // Interval n-1's wheel speed and steering rate: q = w (u - yu) moves by -w du, which
@@ -284,7 +304,7 @@ bool Mhe::feedback(const Vec3& y_state, bool gps_valid, const ControlVec& y_inpu
   }
   stats_.params_held = hold_params_;
   stats_.pose_held = hold_pose_;
-  if (ok) ok = solveQp(g_fb_, w_);
+  if (ok) ok = solveQp(gps_valid ? qp_solver_ : qp_solver_gps_lost_, g_fb_, w_);
   if (!ok) {
     w_.setZero();
     stats_.fallback = true;
@@ -366,7 +386,7 @@ int Mhe::solveToConvergence(int max_iterations, double tol) {
     linearize();
     assemble();
     setBounds(win.params_held, win.pose_held);
-    if (!prepared_ || !solveQp(g_, w_)) {
+    if (!prepared_ || !solveQp(qp_solver_, g_, w_)) {
       lm_params_ = options_.levenberg_marquardt_params;
       return -1;
     }

@@ -105,6 +105,9 @@ struct MheStats {
   double step_norm = 0.0;     ///< |w| of the last step
   double chi2 = 0.0;          ///< weighted measurement residual sum of squares after the step
   bool refactorized = false;  ///< an invalid GPS fix made the estimation phase refactor
+  /// The preparation had factorized the Hessian without the newest fix (the previous fix was
+  /// invalid, so this one was likely to be too); an invalid fix then costs no refactorization.
+  bool gps_lost_prepared = false;
   bool fallback = false;      ///< the QP failed; the prediction was handed out
   bool params_held = false;   ///< p was held (standing, fixed parameters, GPS outage)
   bool pose_held = false;     ///< the first node's pose was held (GPS outage)
@@ -182,7 +185,9 @@ class Mhe {
   void finishPreparation();
   void assemble();
   void setBounds(bool hold_params, bool hold_pose);
-  bool solveQp(const Eigen::VectorXd& g, Eigen::VectorXd& w);
+  bool solveQp(ocp::DenseQpSolver& solver, const Eigen::VectorXd& g, Eigen::VectorXd& w);
+  /// H_fb_ = H_ without node n's GPS rows, factorized into qp_solver_gps_lost_.
+  void factorizeWithoutFix(int n);
 
   KinematicModel model_;
   MheOptions options_;
@@ -192,6 +197,7 @@ class Mhe {
   Integrator integrator_;
   ocp::Condensing<kNz, kNu, kNyState> cond_;
   ocp::DenseQpSolver qp_solver_;
+  ocp::DenseQpSolver qp_solver_gps_lost_;  // H_fb_'s factorization (the newest fix invalid)
   MheArrivalCost arrival_;
 
   // Residual weights: a node's state rows (gps x, gps y, delta), an interval's input rows.
@@ -218,6 +224,8 @@ class Mhe {
   // Preparation products.
   Eigen::MatrixXd H_;           // condensed Hessian with the arrival cost and LM (valid fix)
   Eigen::MatrixXd H_fb_;        // the Hessian without the newest GPS rows (invalid fix)
+  bool gps_lost_factorized_ = false;  // qp_solver_gps_lost_ holds H_fb_ of this window
+  ocp::QpStatus gps_lost_status_ = ocp::QpStatus::kNotFactorized;
   Eigen::VectorXd g_;           // condensed gradient
   Eigen::VectorXd g_fb_;        // gradient with the new measurement
   Eigen::VectorXd lb_, ub_;     // step bounds
