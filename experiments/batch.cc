@@ -404,14 +404,18 @@ class BatchRunner {
  public:
   BatchRunner(const BatchPlan& plan, const fs::path& dir, int jobs,
               const std::vector<std::string>& wrapper, const std::vector<std::string>& self,
-              const std::vector<std::string>& plugins, BatchProgress& progress)
+              const std::vector<std::string>& plugins, BatchProgress& progress,
+              std::function<int(const std::vector<std::string>&)> run_in_child)
       : plan_(plan),
         dir_(dir),
         jobs_(jobs),
         wrapper_(wrapper),
         self_(self),
         plugins_(plugins),
-        progress_(progress) {}
+        progress_(progress),
+        run_in_child_(wrapper.empty() && childProgram().empty() && plugins.empty()
+                          ? std::move(run_in_child)
+                          : nullptr) {}
 
   /// Runs `to_do` until all have ended or a stop signal came and the running ones have ended.
   void run(const std::vector<int>& to_do) {
@@ -465,7 +469,11 @@ class BatchRunner {
     c.env_overrides = kChildEnvironment;
     c.stdout_path = (run_dir / "stdout.txt").string();
     c.stderr_path = (run_dir / "stderr.txt").string();
-    pool_.start(k, c);
+    if (run_in_child_) {
+      pool_.startForked(k, c, [&]() { return run_in_child_(c.argv); });
+    } else {
+      pool_.start(k, c);
+    }
   }
 
   void collectExits() {
@@ -516,6 +524,8 @@ class BatchRunner {
   const std::vector<std::string>& self_;
   const std::vector<std::string>& plugins_;
   BatchProgress& progress_;
+  /// Set: each run is forked from this process and calls it (BatchOptions::run_in_child).
+  std::function<int(const std::vector<std::string>&)> run_in_child_;
   ProcessPool pool_;
   const std::vector<int>* to_do_ = nullptr;
   std::size_t next_ = 0;
@@ -580,7 +590,8 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
   {
     // The runner's pool blocks SIGINT and SIGTERM while it lives; it ends here, so that the
     // summary below is stopped by a signal like any other program.
-    BatchRunner runner(plan, dir, jobs, wrapper, self, options.plugins, progress);
+    BatchRunner runner(plan, dir, jobs, wrapper, self, options.plugins, progress,
+                       options.run_in_child);
     runner.run(to_do);
     progress.finish();
     stop_signal = runner.stopSignal();

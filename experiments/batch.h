@@ -14,6 +14,7 @@
 // completion in DIR/shards/I-of-N.json; `batch --merge DIR` then writes the outputs from every
 // run directory, naming the runs and shards that are missing.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,11 @@ struct BatchOptions {
   /// false: the runs only, without batch.csv, batch_summary.json and the figures (a caller
   /// that summarizes the runs itself, e.g. `fieldtrack budget`)
   bool write_outputs = true;
+  /// When set, and no wrapper, child program or plug-in is in force, each run's child is forked
+  /// from this process and calls it with the run's argv (`EXE run SCENARIO --out DIR`) rather than
+  /// exec'ing EXE: the child skips loading and relocating the executable's libraries, most of a
+  /// run's start-up (docs/design.md, section 10). The command line sets it to its own main.
+  std::function<int(const std::vector<std::string>& argv)> run_in_child;
 };
 
 /// Runs (or resumes) the batch of `base` into options.out_dir. Returns the exit status: 0 when

@@ -260,6 +260,15 @@ int executeFigures(const DirCommand& c) {
   return 0;
 }
 
+/// A batch's run in a child forked from the batch (ft::BatchOptions::run_in_child).
+int runInChild(const std::vector<std::string>& args) {
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return ft::cliMain(static_cast<int>(copy.size()), argv.data());
+}
+
 struct BatchCommand {
   CLI::App* app = nullptr;
   ScenarioArgs scenario;
@@ -318,6 +327,7 @@ int execute(BatchCommand& c) {
   ft::checkRunDirectoryWritable(c.options.out_dir, "--out");
   // Every run loads the plug-ins this process loaded.
   for (const ft::LoadedPlugin& p : ft::loadedPlugins()) c.options.plugins.push_back(p.path);
+  c.options.run_in_child = runInChild;
   return ft::runBatch(resolveScenario(c.scenario), c.options);
 }
 

@@ -8,7 +8,10 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <stdexcept>
 #include <thread>
 
@@ -86,10 +89,48 @@ void ProcessPool::start(int id, const ChildCommand& command) {
   for (const std::string& e : env) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
 
+  const auto started = std::chrono::steady_clock::now();
+  if (forkChild(command) == 0) {
+    ::execve(argv[0], argv.data(), envp.data());
+    writeAll(2, "fieldtrack batch: cannot execute ");
+    writeAll(2, argv[0]);
+    writeAll(2, "\n");
+    ::_exit(127);
+  }
+  children_.back().started = started;
+  children_.back().id = id;
+}
+
+void ProcessPool::startForked(int id, const ChildCommand& command,
+                              const std::function<int()>& body) {
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  const auto started = std::chrono::steady_clock::now();
+  if (forkChild(command) == 0) {
+    for (const std::string& o : command.env_overrides) {
+      const std::size_t eq = o.find('=');
+      if (eq != std::string::npos) ::setenv(o.substr(0, eq).c_str(), o.c_str() + eq + 1, 1);
+    }
+    int code = 70;
+    try {
+      code = body();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "fieldtrack batch: the run failed: %s\n", e.what());
+    }
+    std::cout.flush();
+    std::fflush(nullptr);
+    // _exit: the parent's destructors and atexit handlers are not the child's to run.
+    ::_exit(code);
+  }
+  children_.back().started = started;
+  children_.back().id = id;
+}
+
+pid_t ProcessPool::forkChild(const ChildCommand& command) {
   const int in = openOrThrow("/dev/null", O_RDONLY);
   const int out = openOrThrow(command.stdout_path, O_WRONLY | O_CREAT | O_TRUNC);
   const int err = openOrThrow(command.stderr_path, O_WRONLY | O_CREAT | O_TRUNC);
-  const auto started = std::chrono::steady_clock::now();
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -99,18 +140,15 @@ void ProcessPool::start(int id, const ChildCommand& command) {
     if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
     sigprocmask(SIG_SETMASK, &previous_mask_, nullptr);
     if (::dup2(in, 0) < 0 || ::dup2(out, 1) < 0 || ::dup2(err, 2) < 0) ::_exit(127);
-    ::execve(argv[0], argv.data(), envp.data());
-    writeAll(2, "fieldtrack batch: cannot execute ");
-    writeAll(2, argv[0]);
-    writeAll(2, "\n");
-    ::_exit(127);
+    return 0;
   }
   const int fork_errno = errno;
   ::close(in);
   ::close(out);
   ::close(err);
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(fork_errno));
-  children_.push_back({pid, id, started});
+  children_.push_back({pid, 0, std::chrono::steady_clock::now()});
+  return pid;
 }
 
 std::vector<ChildExit> ProcessPool::reap() {

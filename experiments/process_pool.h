@@ -15,6 +15,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,13 @@ class ProcessPool {
   /// its reason in its stderr file.
   void start(int id, const ChildCommand& command);
 
+  /// Forks a child that runs `body` and exits with its value, without exec: it starts with this
+  /// process's libraries already loaded and relocated, which is most of a short child's start-up.
+  /// `command`'s files become its stdout and stderr and its env_overrides are set (setenv);
+  /// argv is not used. Only for a caller with one thread whose state `body` may use as it is;
+  /// stdio is flushed before the fork so that nothing buffered is written twice.
+  void startForked(int id, const ChildCommand& command, const std::function<int()>& body);
+
   /// Waits until a child ends, a stop signal arrives or `timeout` passes; returns the children
   /// that ended (possibly none).
   std::vector<ChildExit> wait(std::chrono::milliseconds timeout);
@@ -68,6 +76,9 @@ class ProcessPool {
     int id;
     std::chrono::steady_clock::time_point started;
   };
+  /// Opens the command's files and forks; in the child (0 returned) they are fds 0-2, the mask is
+  /// the previous one and the child dies with its parent. Throws where a file or fork fails.
+  pid_t forkChild(const ChildCommand& command);
   std::vector<ChildExit> reap();
   /// Takes the pending signals, waiting up to `timeout` for the first one.
   void takeSignals(std::chrono::milliseconds timeout);
