@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <utility>
 
 #include "estimator/ekf.h"
 #include "estimator/mhe_estimator.h"
@@ -137,9 +138,9 @@ TEST(Ekf, NoHeapAllocationInEstimation) {
   EXPECT_EQ(worstAllocations(est, 100, 0), 0);
 }
 
-TEST(Mhe, AnInvalidFixHasZeroWeightWhateverItsValue) {
-  // The estimation phase prepared for a valid fix receives an invalid one: its rows leave the
-  // Hessian and the gradient, so the reported position cannot matter.
+/// The MHE after 30 samples weaving on the kinematic plant (kappa 0.9, mu 0.8), prepared for the
+/// next sample; the last of the 30 fixes lost where `last_fix_lost`. Also that next measurement.
+std::pair<Mhe, Measurement> weavingMhe(bool last_fix_lost) {
   const KinematicModel model;
   const MheOptions opt;
   MheEstimator est(model, opt, false);
@@ -148,23 +149,53 @@ TEST(Mhe, AnInvalidFixHasZeroWeightWhateverItsValue) {
   plant.mu = 0.8;
   KinematicPlant p(plant, StateVec(0, 0, 0.3, 0), 11);
   for (int k = 0; k < 30; ++k) {
-    est.estimate(p.sample());
+    Measurement y = p.sample();
+    if (last_fix_lost && k == 29) y.gps_valid = false;
+    est.estimate(y);
     const Command cmd = test::patternCommand(test::weave, k * kTs, 1.5);
     est.prepare(cmd);
     p.actuate(cmd);
     for (int i = 0; i < 200; ++i) p.step(1e-3);
   }
-  const Measurement y = p.sample();
-  Mhe a = est.mhe(), b = est.mhe();
+  return {est.mhe(), p.sample()};
+}
+
+TEST(Mhe, DuringADropoutThePreparationFactorizesForTheNextInvalidFix) {
+  // After one invalid fix the preparation factorizes the Hessian without the next fix, so a
+  // second invalid fix costs the estimation phase no refactorization, and its position still
+  // cannot matter. (That the estimates are those of a refactorization in the estimation phase,
+  // bit for bit, the paper run's unchanged samples.csv shows: docs/results.md, Speed.)
+  const auto [mhe, y] = weavingMhe(true);
+  const ControlVec yu(y.u1_mps, y.u2_radps);
+  Mhe a = mhe, b = mhe;
+  ASSERT_TRUE(a.feedback(Vec3(y.gps_W_m.x(), y.gps_W_m.y(), y.delta_rad), false, yu));
+  EXPECT_TRUE(a.stats().gps_lost_prepared);
+  EXPECT_FALSE(a.stats().refactorized);
+  ASSERT_TRUE(
+      b.feedback(Vec3(y.gps_W_m.x() + 100.0, y.gps_W_m.y() - 50.0, y.delta_rad), false, yu));
+  EXPECT_EQ(a.estimate(), b.estimate());
+  // A valid fix after a lost one uses the Hessian with its rows, as always.
+  Mhe c = mhe;
+  ASSERT_TRUE(c.feedback(Vec3(y.gps_W_m.x() + 0.1, y.gps_W_m.y(), y.delta_rad), true, yu));
+  EXPECT_FALSE(c.stats().refactorized);
+  EXPECT_GT((c.estimate() - a.estimate()).norm(), 1e-3);
+}
+
+TEST(Mhe, AnInvalidFixHasZeroWeightWhateverItsValue) {
+  // The estimation phase prepared for a valid fix receives an invalid one: its rows leave the
+  // Hessian and the gradient, so the reported position cannot matter.
+  const auto [mhe, y] = weavingMhe(false);
+  Mhe a = mhe, b = mhe;
   const ControlVec yu(y.u1_mps, y.u2_radps);
   ASSERT_TRUE(a.feedback(Vec3(y.gps_W_m.x(), y.gps_W_m.y(), y.delta_rad), false, yu));
   ASSERT_TRUE(
       b.feedback(Vec3(y.gps_W_m.x() + 100.0, y.gps_W_m.y() - 50.0, y.delta_rad), false, yu));
   EXPECT_TRUE(a.stats().refactorized);
+  EXPECT_FALSE(a.stats().gps_lost_prepared);
   EXPECT_EQ(a.estimate(), b.estimate());
   EXPECT_EQ(a.stats().chi2, b.stats().chi2);
   // And with the fix valid the estimate does move with it.
-  Mhe c = est.mhe();
+  Mhe c = mhe;
   ASSERT_TRUE(c.feedback(Vec3(y.gps_W_m.x() + 0.1, y.gps_W_m.y(), y.delta_rad), true, yu));
   EXPECT_GT((c.estimate() - a.estimate()).norm(), 1e-3);
 }
