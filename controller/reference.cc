@@ -493,7 +493,19 @@ ReferencePoint Reference::interpolate(std::size_t i, double w) const {
   return r;
 }
 
+Reference Reference::restartedAt(double restart_s) const {
+  if (!(std::isfinite(restart_s) && restart_s >= 0.0)) {
+    throw ReferenceError("a reference restart must be at a finite time >= 0 s, found " +
+                         formatNumber(restart_s));
+  }
+  Reference r = *this;
+  r.restarts_ = true;
+  r.restart_s_ = restart_s;
+  return r;
+}
+
 ReferencePoint Reference::at(double t_s) const {
+  if (restarts_ && t_s >= restart_s_) t_s -= restart_s_;
   const ReferencePoint& first = points_.front();
   if (!(t_s > first.t_s)) return first;
   if (t_s >= points_.back().t_s) {

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -144,8 +145,16 @@ class Reference {
   /// The time-based reference at t_s, interpolated linearly between points. Before the first point
   /// the first point; after the last, the last point with speed 0. The label between two points of
   /// different labels is kHeadland, so headland stretches span exactly from the end of a strip to
-  /// the start of the next. Allocation-free, O(log n).
+  /// the start of the next. A reference that restarts (restartedAt) answers at(t_s - restart_s())
+  /// from its restart on. Allocation-free, O(log n).
   ReferencePoint at(double t_s) const;
+
+  /// This reference restarting at restart_s [s] >= 0 (a fault: the task source starting the job
+  /// over): from then on its time-based point is the one restart_s earlier, so it jumps back to
+  /// its start and runs the path again. Paths (atS, project) are unchanged.
+  Reference restartedAt(double restart_s) const;
+  /// When the time-based reference restarts [s]; NaN when it does not.
+  double restart_s() const { return restarts_ ? restart_s_ : std::numeric_limits<double>::quiet_NaN(); }
 
   /// The reference at arc length s_m (clamped to [0, length_m()]), interpolated as at().
   /// Allocation-free, O(log n).
@@ -181,6 +190,8 @@ class Reference {
   ReferencePoint interpolate(std::size_t i, double w) const;
 
   std::vector<ReferencePoint> points_;
+  bool restarts_ = false;
+  double restart_s_ = 0.0;
 };
 
 }  // namespace ft

@@ -84,7 +84,8 @@ Reference referenceFrom(const ScenarioReader& sc) {
                             "'; add --set reference.kind=file to track the file");
   }
   try {
-    return c.make(sc);
+    const double restart_s = sc.getDouble("reference.restart_s");
+    return restart_s >= 0.0 ? c.make(sc).restartedAt(restart_s) : c.make(sc);
   } catch (const ReferenceError& e) {
     throw ScenarioError("scenario", kind == "file" ? "reference.file" : "reference", e.what());
   }

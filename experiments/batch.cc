@@ -317,6 +317,21 @@ NotOk writeOutputs(const fs::path& dir, const BatchPlan& plan) {
   return not_ok;
 }
 
+/// batch_summary.json of a batch a signal stopped: the runs that finished (those it stopped are
+/// missing, so `complete` is false), and the signal. Nothing else is written (batch.csv and the figures are a finished batch's), and
+/// the signals are no longer blocked here, so a second Ctrl-C ends this too, leaving the
+/// previous file as it was (the write is atomic).
+void writeStoppedSummary(const fs::path& dir, const BatchPlan& plan, int signal) {
+  std::vector<RunRecord> records;
+  for (int k = 0; k < plan.runCount(); ++k) records.push_back(readRunRecord(plan, dir.string(), k));
+  Json summary = batchSummaryJson(plan, records);
+  summary["stopped_by_signal"] = signal;
+  if (plan.faults() != "none") summary["faults"] = faultCampaignJson(plan, records, dir.string());
+  writeFileAtomically(dir / "batch_summary.json", summary.dump(2) + "\n");
+  std::printf("batch: incomplete: %d of %d runs ok; wrote %s\n", summary["runs"]["ok"].get<int>(),
+              plan.runCount(), (dir / "batch_summary.json").c_str());
+}
+
 /// Whether the batch's fault contract, if it has one, holds (after writeOutputs).
 bool faultContractHolds(const fs::path& dir) {
   const Json s = readJsonFile(dir / "batch_summary.json");
@@ -589,6 +604,7 @@ int runBatch(const Scenario& base, const BatchOptions& options) {
   }
 
   if (stop_signal != 0) {
+    if (owned.shard_count == 0 && options.write_outputs) writeStoppedSummary(dir, plan, stop_signal);
     std::printf(
         "batch: stopped by signal %d (%s); %d runs left to run: rerun the same command "
         "to finish them\n",

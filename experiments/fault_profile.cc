@@ -119,6 +119,13 @@ std::vector<std::pair<std::string, std::string>> drawFaultProfile(const std::str
         break;
     }
   }
+  // The reference restart draws from a stream of its own, so that the kinds above draw as they
+  // did before it existed. It is drawn less often than most: a jump back to the start stops the
+  // run (the divergence check), which leaves the run's other faults without a recovery to measure.
+  RandomStream restart(run_seed, "batch.faults.reference_restart");
+  const bool restarts = restart.uniform() < 0.15;
+  const double t_restart = std::floor(restart.uniform(20.0, 120.0) * 5.0) / 5.0;
+  if (restarts) set("reference.restart_s", t_restart);
   return out;
 }
 
@@ -143,6 +150,9 @@ std::vector<FaultWindow> faultWindows(const ScenarioReader& sc) {
   if (sc.getString("actuation.fault.mode") != "none")
     window("actuator_" + sc.getString("actuation.fault.mode"), "actuation.fault.start_s",
            "actuation.fault.duration_s");
+  // A restart is an instant: its window begins and ends at it.
+  const double restart_s = sc.getDouble("reference.restart_s");
+  if (restart_s >= 0.0) out.push_back({"reference_restart", restart_s, restart_s});
   // A calibration error is no window: the loop is to track despite it, and the recovery after a
   // window is measured with it in place. A QP iteration cap lasts the whole run.
   if (sc.getInt("nmpc.max_qp_iterations") < 31) out.push_back({"qp_iteration_cap", 0.0, kInf});

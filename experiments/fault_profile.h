@@ -12,7 +12,9 @@
 //   sensor stale (value and time stamp held) for 0.4-5 s; one actuation sensor stuck for 1-20 s;
 //   a steering-angle (up to 3 deg) or wheel-speed (up to 0.3 m/s) bias for the whole run; the
 //   actuators frozen or saturated for 0.5-10 s; an NMPC QP iteration cap of 2-30 for the
-//   whole run; a start offset of up to 10 m and 90 deg.
+//   whole run; a start offset of up to 10 m and 90 deg. From a stream of its own
+//   (RandomStream(run seed, "batch.faults.reference_restart")), with probability 0.15: the
+//   reference restarting (jumping back to its start) at a time uniform in [20, 120) s.
 
 #include <cstdint>
 #include <string>

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace ft {
 namespace {
@@ -100,6 +101,10 @@ std::string healthVerdict(const RunHealth& h) {
     add(std::string("safe stop at t = ") + fixed(e.t_s, 1) + " s: " + safeStopReasonName(e.reason) +
         (e.detail.empty() ? "" : " (" + e.detail + ")"));
   }
+  if (std::isfinite(h.reference_restart_s)) {
+    add("the reference restarted at t = " + fixed(h.reference_restart_s, 1) + " s, jumping " +
+        fixed(h.reference_restart_jump_m, 1) + " m back to its start");
+  }
   if (!h.reference_speed_held) {
     add("the reference speed could not be held for " +
         fixed(h.longest_traction_limited.duration_s, 1) +
@@ -183,6 +188,14 @@ RunHealth computeHealth(const std::vector<SampleRecord>& samples,
   }
   if (!samples.empty()) close(samples.back().t_s);
   h.reference_speed_held = h.longest_traction_limited.duration_s < o.hold_s - kTol;
+  const double restart_s = reference.restart_s();
+  if (std::isfinite(restart_s) && !samples.empty() && restart_s <= samples.back().t_s + kTol) {
+    // Where the time-based point was just before the restart, against where it went.
+    const ReferencePoint before = reference.at(std::nextafter(restart_s, -std::numeric_limits<double>::infinity()));
+    const ReferencePoint& start = reference.points().front();
+    h.reference_restart_s = restart_s;
+    h.reference_restart_jump_m = std::hypot(before.x_m - start.x_m, before.y_m - start.y_m);
+  }
   h.recovery = recoveryOf(samples, derived, h, o);
   h.verdict = healthVerdict(h);
   return h;

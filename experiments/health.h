@@ -89,6 +89,10 @@ struct RunHealth {
   int readings_rejected = 0;        ///< non-finite readings kept from the estimator
   int nonfinite_values = 0;         ///< non-finite recorded values where none is allowed
   std::vector<SafeStopEvent> safe_stops;  ///< at most one: a stop is for good
+  /// When the time-based reference restarted within the run (Reference::restartedAt), and how far
+  /// its point jumped back to its start then; NaN when it did not [s, m].
+  double reference_restart_s = std::numeric_limits<double>::quiet_NaN();
+  double reference_restart_jump_m = std::numeric_limits<double>::quiet_NaN();
   Recovery recovery;
   /// The one-line verdict printed at the end of the run.
   std::string verdict;

@@ -94,6 +94,8 @@ Json healthJson(const RunHealth& h) {
           {"readings_rejected", h.readings_rejected},
           {"nonfinite_values", h.nonfinite_values},
           {"safe_stops", stops},
+          {"reference_restart",
+           {{"t_s", number(h.reference_restart_s)}, {"jump_m", number(h.reference_restart_jump_m)}}},
           {"recovery",
            {{"status", recoveryStatusName(h.recovery.status)},
             {"fault_end_s", number(h.recovery.fault_end_s)},

@@ -45,6 +45,7 @@ std::vector<KeySpec> loopKeys() {
     real("scoring.start_s", "s", 15.0, closed(0, 3600), "start of the scoring window of every metric; the approach before it is reported apart"),
 
     choice("reference.kind", referenceRegistry().names(), "pattern", "the reference to track: the paper's field pattern, or a CSV file (reference.file)"),
+    real("reference.restart_s", "s", -1.0, closed(-1, 3600), "fault: the time-based reference restarts here, jumping back to its start to run the path again (a task source that starts the job over); negative = never"),
 
     real("start.lateral_offset_m", "m", 2.0, closed(-50, 50), "initial offset of the tractor from the reference's first point, positive to the left"),
     real("start.heading_error_deg", "deg", 20.0, closed(-180, 180), "initial heading error to the reference's direction, positive counter-clockwise"),

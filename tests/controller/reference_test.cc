@@ -123,6 +123,26 @@ double maxChordDirectionError(const std::vector<ReferencePoint>& pts) {
   return worst;
 }
 
+TEST(Reference, ARestartedReferenceJumpsBackToItsStartAndRunsThePathAgain) {
+  const Reference plain = Reference::paperPattern();
+  const Reference r = plain.restartedAt(30.0);
+  EXPECT_TRUE(std::isnan(plain.restart_s()));
+  EXPECT_EQ(r.restart_s(), 30.0);
+  for (const double t : {0.0, 10.0, 29.9}) {
+    EXPECT_EQ(r.at(t).x_m, plain.at(t).x_m) << t;
+    EXPECT_EQ(r.at(t).y_m, plain.at(t).y_m) << t;
+  }
+  for (const double t : {30.0, 45.0, 100.0, 1000.0}) {
+    EXPECT_EQ(r.at(t).x_m, plain.at(t - 30.0).x_m) << t;
+    EXPECT_EQ(r.at(t).y_m, plain.at(t - 30.0).y_m) << t;
+    EXPECT_EQ(r.at(t).t_s, plain.at(t - 30.0).t_s) << t;
+  }
+  EXPECT_EQ(r.at(30.0).x_m, plain.points().front().x_m);
+  EXPECT_EQ(r.atS(50.0).x_m, plain.atS(50.0).x_m) << "the path is unchanged";
+  EXPECT_THROW(plain.restartedAt(-1.0), ReferenceError);
+  EXPECT_THROW(plain.restartedAt(std::nan("")), ReferenceError);
+}
+
 // ----------------------------------------------------------------------------------------------
 // CSV references.
 

@@ -1,6 +1,6 @@
 // `fieldtrack batch` end to end (docs/design.md, section 10): its directory, replay of one run
 // from its scenario.yaml, failures that cost one run, resume, refusal of changed options, a
-// killed batch finished by a rerun, and shards merged into what one local batch writes.
+// killed batch finished by a rerun, Ctrl-C, and shards merged into what one local batch writes.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -174,20 +174,29 @@ TEST(Batch, ResumeSkipsCompleteRunsAndChangedOptionsAreRefused) {
   EXPECT_EQ(completeRuns(dir), 4);
 }
 
-TEST(Batch, AKilledBatchIsFinishedByARerunWithoutRedoingRuns) {
-  const fs::path root = freshDir("ft_batch_kill");
-  const fs::path dir = root / "b";
-  constexpr int kRuns = 16;
-  // Every run takes at least 0.2 s, so the batch is surely midway when it is stopped.
+/// A batch of `runs` slowed down so that it is surely midway when it is stopped (every run takes
+/// at least 0.2 s), started in the background and waited on until 3 runs are complete. Its
+/// command line is `args`, its output root/first.log; own_group as testing::startFieldtrack.
+pid_t startSlowBatchAndWaitForThreeRuns(const fs::path& root, const fs::path& dir, int runs,
+                                        bool own_group, std::string& args) {
   testing::writeScript(root / "slow.sh", "sleep 0.2\nexec \"$@\"\n");
   setenv("FIELDTRACK_BATCH_WRAPPER", (root / "slow.sh").c_str(), 1);
-  const std::string args = "batch --runs " + std::to_string(kRuns) + " --out " + dir.string() +
-                           " --set duration_s=20 --jobs 2";
-  const pid_t pid = testing::startFieldtrack(args, (root / "first.log").string());
+  args = "batch --runs " + std::to_string(runs) + " --out " + dir.string() +
+         " --set duration_s=20 --jobs 2";
+  const pid_t pid = testing::startFieldtrack(args, (root / "first.log").string(), own_group);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (completeRuns(dir) < 3 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  return pid;
+}
+
+TEST(Batch, AKilledBatchIsFinishedByARerunWithoutRedoingRuns) {
+  const fs::path root = freshDir("ft_batch_kill");
+  const fs::path dir = root / "b";
+  constexpr int kRuns = 16;
+  std::string args;
+  const pid_t pid = startSlowBatchAndWaitForThreeRuns(root, dir, kRuns, false, args);
   kill(pid, SIGTERM);
   const int status = testing::waitFor(pid, 30.0);
   unsetenv("FIELDTRACK_BATCH_WRAPPER");
@@ -212,6 +221,58 @@ TEST(Batch, AKilledBatchIsFinishedByARerunWithoutRedoingRuns) {
     EXPECT_EQ(fs::last_write_time(run / "summary.json"), time) << run << " was run again";
   }
   EXPECT_EQ(readJson(dir / "batch_summary.json")["runs"]["ok"], kRuns);
+}
+
+TEST(Batch, CtrlCStopsABatchKeepsFinishedRunsIntactAndItsSummarySaysIncomplete) {
+  const fs::path root = freshDir("ft_batch_sigint");
+  const fs::path dir = root / "b";
+  constexpr int kRuns = 16;
+  std::string args;
+  const pid_t pid = startSlowBatchAndWaitForThreeRuns(root, dir, kRuns, true, args);
+  // Ctrl-C: SIGINT to the whole foreground group, the batch and its running children at once.
+  kill(-pid, SIGINT);
+  const int status = testing::waitFor(pid, 30.0);
+  unsetenv("FIELDTRACK_BATCH_WRAPPER");
+  const std::string log = readFile(root / "first.log");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT) << log;
+  EXPECT_NE(log.find("stopped by signal 2"), std::string::npos) << log;
+
+  // Every finished run is whole: its summary reads, its samples end in a line end, and no
+  // temporary file is left anywhere; a stopped run is not recorded as failed.
+  const auto finished = summaryTimes(dir);
+  EXPECT_GE(finished.size(), 3u);
+  EXPECT_LT(finished.size(), static_cast<std::size_t>(kRuns)) << log;
+  for (const auto& [run, time] : finished) {
+    EXPECT_NO_THROW(readJson(run / "summary.json")) << run;
+    const std::string samples = readFile(run / "samples.csv");
+    EXPECT_TRUE(!samples.empty() && samples.back() == '\n') << run;
+  }
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  for (int k = 0; k < kRuns; ++k) {
+    EXPECT_FALSE(fs::exists(dir / "runs" / std::to_string(k) / "failure.json"))
+        << "stopped run " << k << " recorded as failed";
+  }
+  ASSERT_TRUE(fs::exists(dir / "batch_summary.json")) << log;
+  const nlohmann::json summary = readJson(dir / "batch_summary.json");
+  EXPECT_FALSE(summary["complete"].get<bool>());
+  EXPECT_EQ(summary["stopped_by_signal"], SIGINT);
+  EXPECT_EQ(summary["runs"]["ok"], finished.size());
+  EXPECT_EQ(summary["runs"]["missing"], kRuns - finished.size());
+  EXPECT_FALSE(fs::exists(dir / "batch.csv"));
+
+  // A rerun finishes the batch and its summary is complete, without the stop's mark.
+  const auto r = fieldtrack(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(completeRuns(dir), kRuns);
+  for (const auto& [run, time] : finished) {
+    EXPECT_EQ(fs::last_write_time(run / "summary.json"), time) << run << " was run again";
+  }
+  const nlohmann::json done = readJson(dir / "batch_summary.json");
+  EXPECT_TRUE(done["complete"].get<bool>());
+  EXPECT_FALSE(done.contains("stopped_by_signal"));
 }
 
 TEST(Batch, ASecondBatchIntoABusyDirectoryIsRefusedAndAStaleLockIsTaken) {

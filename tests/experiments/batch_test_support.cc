@@ -29,7 +29,7 @@ CommandResult fieldtrack(const std::string& args) {
   return shell(std::string(FIELDTRACK_EXE) + " " + args);
 }
 
-pid_t startFieldtrack(const std::string& args, const std::string& log_path) {
+pid_t startFieldtrack(const std::string& args, const std::string& log_path, bool own_group) {
   std::vector<std::string> words = {FIELDTRACK_EXE};
   std::istringstream in(args);
   for (std::string w; in >> w;) words.push_back(w);
@@ -38,11 +38,14 @@ pid_t startFieldtrack(const std::string& args, const std::string& log_path) {
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
+    if (own_group && setpgid(0, 0) != 0) _exit(125);
     std::FILE* log = std::freopen(log_path.c_str(), "w", stdout);
     if (log == nullptr || dup2(fileno(stdout), 2) < 0) _exit(126);
     execv(argv[0], argv.data());
     _exit(127);
   }
+  // Also from this side, so that the group exists before the caller can signal it.
+  if (own_group && pid > 0) setpgid(pid, pid);
   return pid;
 }
 

@@ -22,8 +22,10 @@ CommandResult shell(const std::string& command);
 CommandResult fieldtrack(const std::string& args);
 
 /// Starts FIELDTRACK_EXE with `args` (split at spaces) in the background, its output in
-/// `log_path`; returns its pid.
-pid_t startFieldtrack(const std::string& args, const std::string& log_path);
+/// `log_path`; returns its pid. With own_group, it leads a process group of its own (pid), as a
+/// terminal's foreground job does, so kill(-pid, SIGINT) is what Ctrl-C sends.
+pid_t startFieldtrack(const std::string& args, const std::string& log_path,
+                      bool own_group = false);
 /// Waits up to `timeout_s` for `pid`, then kills it (SIGKILL); returns its wait status.
 int waitFor(pid_t pid, double timeout_s);
 

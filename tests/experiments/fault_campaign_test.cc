@@ -2,7 +2,8 @@
 // random` over 50 runs, half on the Bullet tractor, half on the kinematic plant, and the loop's
 // contract over them: no crash, no non-finite value in any output, every safe stop explained. A
 // faulted run replays bit for bit from its scenario.yaml, and the faults' own random stream leaves
-// the run before its first fault as it is without faults.
+// the run before its first fault as it is without faults. A reference that restarts mid-run
+// stops the tractor safely, and the run says why.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -88,6 +89,25 @@ TEST(FaultCampaign, TheLoopsContractHoldsAndFaultedRunsReplay) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+TEST(FaultCampaign, AReferenceRestartStopsTheTractorSafelyAndSaysWhy) {
+  const fs::path out = freshDir("ft_fault_restart") / "r";
+  const auto r = fieldtrack("run --preset kinematic --seed 1 --set reference.restart_s=40 --out " +
+                            out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto h = readJson(out / "summary.json")["health"];
+  EXPECT_EQ(h["reference_restart"]["t_s"].get<double>(), 40.0);
+  // 40 s at 1.5 m/s along the pattern: the reference's point jumps tens of metres.
+  EXPECT_GT(h["reference_restart"]["jump_m"].get<double>(), 10.0);
+  ASSERT_EQ(h["safe_stops"].size(), 1u) << h.dump(2);
+  EXPECT_EQ(h["safe_stops"][0]["reason"], "divergence");
+  EXPECT_GE(h["safe_stops"][0]["t_s"].get<double>(), 40.0);
+  EXPECT_FALSE(h["safe_stops"][0]["detail"].get<std::string>().empty());
+  EXPECT_EQ(h["nonfinite_values"].get<int>(), 0);
+  const std::string verdict = h["verdict"].get<std::string>();
+  EXPECT_NE(verdict.find("the reference restarted at t = 40.0 s"), std::string::npos) << verdict;
+  EXPECT_NE(r.output.find("the reference restarted"), std::string::npos) << r.output;
 }
 
 }  // namespace

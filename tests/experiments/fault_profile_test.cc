@@ -43,6 +43,29 @@ TEST(FaultProfile, EveryDrawnSettingIsAValidKeyAndEveryRunHasAFault) {
     EXPECT_EQ(keys.count(k), 1u) << k;
   }
   EXPECT_GT(keys.size(), 30u);
+  EXPECT_EQ(keys.count("reference.restart_s"), 1u);
+}
+
+TEST(FaultProfile, TheReferenceRestartLeavesTheOtherKindsDrawsAsTheyWere) {
+  // The restart draws from a stream of its own: without its setting, a run's profile is what the
+  // other kinds alone draw, so adding it changed no other fault of any seed.
+  int restarts = 0;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    auto profile = drawFaultProfile("random", seed, "nmpc");
+    int here = 0;
+    for (const auto& [key, value] : profile) {
+      if (key != "reference.restart_s") continue;
+      ++here;
+      const double t = std::stod(value);
+      EXPECT_GE(t, 20.0) << seed;
+      EXPECT_LT(t, 120.0) << seed;
+    }
+    EXPECT_LE(here, 1) << seed;
+    restarts += here;
+  }
+  // Probability 0.15: 45 expected in 300, binomial sd 6.2.
+  EXPECT_GT(restarts, 20);
+  EXPECT_LT(restarts, 70);
 }
 
 TEST(FaultProfile, WindowsReadBackFromTheScenario) {
@@ -63,6 +86,16 @@ TEST(FaultProfile, WindowsReadBackFromTheScenario) {
   EXPECT_EQ(faultWindows(sc).size(), 2u) << "a calibration error is no window";
   sc.set("nmpc.max_qp_iterations", "8", "test");
   EXPECT_TRUE(std::isinf(faultWindows(sc).back().end_s));
+}
+
+TEST(FaultProfile, AReferenceRestartIsAWindowOfAnInstant) {
+  Scenario sc = Scenario::defaults();
+  sc.set("reference.restart_s", "40", "test");
+  const auto w = faultWindows(sc);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].name, "reference_restart");
+  EXPECT_EQ(w[0].start_s, 40.0);
+  EXPECT_EQ(w[0].end_s, 40.0);
 }
 
 }  // namespace

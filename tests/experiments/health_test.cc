@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 
 namespace ft {
@@ -118,6 +119,30 @@ TEST(Health, RecoveryIsTheTimeFromTheFaultsEndToAnErrorBelowTheLimit) {
   const RunHealth persistent =
       healthOf(ref, record(ref, 100.0, progress, [&](double) { return v; }), o);
   EXPECT_EQ(persistent.recovery.status, Recovery::Status::kPersistent);
+}
+
+TEST(Health, AReferenceRestartIsExplainedWithWhenAndHowFarItJumped) {
+  const Reference plain = Reference::paperPattern();
+  const Reference ref = plain.restartedAt(40.0);
+  const double v = plain.at(0.0).speed_mps;
+  // The tractor went on along the path; the reference went back to its start at 40 s.
+  const RunHealth h = healthOf(ref, record(
+                                        ref, 60.0, [&](double t) { return v * t; },
+                                        [&](double) { return v; }));
+  const ReferencePoint before = plain.at(40.0), start = plain.points().front();
+  EXPECT_EQ(h.reference_restart_s, 40.0);
+  EXPECT_NEAR(h.reference_restart_jump_m,
+              std::hypot(before.x_m - start.x_m, before.y_m - start.y_m), 1e-6);
+  EXPECT_GT(h.reference_restart_jump_m, 10.0);
+  EXPECT_NE(h.verdict.find("the reference restarted at t = 40.0 s, jumping"), std::string::npos)
+      << h.verdict;
+  // A restart after the run's end is none.
+  const RunHealth later = healthOf(plain.restartedAt(90.0),
+                                   record(
+                                       plain, 60.0, [&](double t) { return v * t; },
+                                       [&](double) { return v; }));
+  EXPECT_TRUE(std::isnan(later.reference_restart_s));
+  EXPECT_EQ(later.verdict.find("restarted"), std::string::npos) << later.verdict;
 }
 
 TEST(Health, NonFiniteCommandsAreCounted) {

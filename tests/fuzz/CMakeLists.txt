@@ -22,8 +22,7 @@ ft_add_fuzzer(reference_csv reference_csv_fuzz.cc ft_controller)
 ft_add_fuzzer(batch_manifest batch_manifest_fuzz.cc ft_experiments)
 ft_add_fuzzer(failure_json failure_json_fuzz.cc ft_experiments)
 ft_add_fuzzer(samples_csv samples_csv_fuzz.cc ft_video)
-# The measurement-log reader gets its target here, beside its seed corpus in make_corpus.sh:
-# an ft_add_fuzzer line naming its source (measurement_log_fuzz.cc) and its library.
+ft_add_fuzzer(measurement_log measurement_log_fuzz.cc ft_engine)
 
 get_property(fuzzers GLOBAL PROPERTY FT_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${fuzzers})

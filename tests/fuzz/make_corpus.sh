@@ -2,7 +2,7 @@
 # Builds the seed corpora of the fuzz targets (tests/fuzz/) from this repository's own outputs:
 # the presets' resolved scenario.yaml, every key's --set from them, --vary specs over those keys
 # (the README's forms), references cut from the runs' own ref_x_m/ref_y_m/t_s, the head of a
-# samples.csv, and a small batch's manifest and failure.json.
+# samples.csv and of measurements.csv, and a small batch's manifest and failure.json.
 #   tests/fuzz/make_corpus.sh FIELDTRACK OUT_DIR     (FIELDTRACK: a Release build's executable)
 # Writes OUT_DIR/<target>/ for every target; about 10 s.
 set -eu
@@ -11,12 +11,12 @@ out=$2
 py=/usr/bin/python3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-for t in scenario_yaml set_spec vary_spec reference_csv batch_manifest failure_json samples_csv; do
+for t in scenario_yaml set_spec vary_spec reference_csv batch_manifest failure_json samples_csv measurement_log; do
   mkdir -p "$out/$t"
 done
 
 for preset in paper mud kinematic dry hard; do
-  "$ft" run --preset "$preset" --seed 1 --out "$work/$preset" >/dev/null
+  "$ft" run --preset "$preset" --seed 1 --log-measurements --out "$work/$preset" >/dev/null
   cp "$work/$preset/scenario.yaml" "$out/scenario_yaml/$preset.yaml"
 done
 printf 'preset: mud\nnmpc:\n  horizon: 20\n' >"$out/scenario_yaml/nested.yaml"
@@ -65,6 +65,9 @@ PY
 
 head -n 40 "$work/paper/samples.csv" >"$out/samples_csv/paper_head.csv"
 head -n 40 "$work/kinematic/samples.csv" >"$out/samples_csv/kinematic_head.csv"
+# Measurement logs: the head of the Bullet run's (with the IMU's columns) and the kinematic one's.
+head -n 30 "$work/paper/measurements.csv" >"$out/measurement_log/paper_head.csv"
+head -n 30 "$work/kinematic/measurements.csv" >"$out/measurement_log/kinematic_head.csv"
 
 # A small batch: its manifest, and failure.json of runs whose child is made to fail.
 "$ft" batch --preset kinematic --runs 1 --jobs 1 --vary 'controller=nmpc,stanley' \

@@ -13,7 +13,7 @@ mkdir -p "$3"
 out=$(realpath "$3")
 seconds=$4
 runs=${5:-0}
-targets=${FUZZ_TARGETS:-"scenario_yaml set_spec vary_spec reference_csv batch_manifest failure_json samples_csv"}
+targets=${FUZZ_TARGETS:-"scenario_yaml set_spec vary_spec reference_csv batch_manifest failure_json samples_csv measurement_log"}
 
 one() {
   t=$1
