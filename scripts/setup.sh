@@ -11,7 +11,7 @@ packages="build-essential cmake pkg-config git ca-certificates
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   slurm-wlm munge
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
-  clang libclang-rt-14-dev"
+  clang libclang-rt-14-dev time"
 
 missing=""
 for p in $packages; do

@@ -61,11 +61,15 @@ inline void writeInput(const std::filesystem::path& path, std::string_view conte
   if (!out) broken("cannot write the input file", path.string());
 }
 
-/// Every path under `dir`, relative to it.
+/// Every path under `dir`, relative to it. The iterator's paths all begin with `dir` and a
+/// separator, so the prefix is cut off as text: std::filesystem::relative would resolve both
+/// paths through the file system (a readlink and a stat per component) for every entry of every
+/// input.
 inline std::set<std::string> listing(const std::filesystem::path& dir) {
   std::set<std::string> paths;
+  const std::size_t prefix = dir.string().size() + 1;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    paths.insert(std::filesystem::relative(entry.path(), dir).string());
+    paths.insert(entry.path().string().substr(prefix));
   }
   return paths;
 }

@@ -63,11 +63,13 @@ for i, path in enumerate(sys.argv[1:-1]):
         f.write("x,y,t\n" + "".join(f"{r['ref_x_m']},{r['ref_y_m']},{r['t_s']}\n" for r in rows[:40]))
 PY
 
-head -n 40 "$work/paper/samples.csv" >"$out/samples_csv/paper_head.csv"
-head -n 40 "$work/kinematic/samples.csv" >"$out/samples_csv/kinematic_head.csv"
+# Heads of a few rows: a reader's cost grows with its input, and the mutations that matter (a
+# garbled field, a missing column, a row out of order) need only a few rows to act on.
+head -n 6 "$work/paper/samples.csv" >"$out/samples_csv/paper_head.csv"
+head -n 6 "$work/kinematic/samples.csv" >"$out/samples_csv/kinematic_head.csv"
 # Measurement logs: the head of the Bullet run's (with the IMU's columns) and the kinematic one's.
-head -n 30 "$work/paper/measurements.csv" >"$out/measurement_log/paper_head.csv"
-head -n 30 "$work/kinematic/measurements.csv" >"$out/measurement_log/kinematic_head.csv"
+head -n 6 "$work/paper/measurements.csv" >"$out/measurement_log/paper_head.csv"
+head -n 6 "$work/kinematic/measurements.csv" >"$out/measurement_log/kinematic_head.csv"
 
 # A small batch: its manifest, and failure.json of runs whose child is made to fail.
 "$ft" batch --preset kinematic --runs 1 --jobs 1 --vary 'controller=nmpc,stanley' \
