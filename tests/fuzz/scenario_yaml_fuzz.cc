@@ -5,15 +5,18 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "experiments/scenario.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // Built once: Scenario::defaults() resolves every key's default, most of an input's cost.
+  static const ft::Scenario kDefaults = ft::Scenario::defaults();
   const std::string path = (ft::fuzz::scratchDir() / "scenario.yaml").string();
   ft::fuzz::writeInput(path, ft::fuzz::text(data, size));
-  ft::Scenario merged = ft::Scenario::defaults();
+  ft::Scenario merged = kDefaults;
   try {
     merged.mergeYamlFile(path);
   } catch (const ft::ScenarioError& e) {
@@ -29,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The resolved scenario replays: what toYaml() writes reads back to the same values.
   const std::string again = (ft::fuzz::scratchDir() / "resolved.yaml").string();
   ft::fuzz::writeInput(again, merged.toYaml("fuzz"));
-  ft::Scenario replayed = ft::Scenario::defaults();
+  ft::Scenario replayed = kDefaults;
   try {
     replayed.mergeYamlFile(again);
   } catch (...) {
@@ -43,5 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                            replayed.text(k.name) + "'");
     }
   }
+  // The target's own file goes, so the next input's check sees only what its reader wrote.
+  std::filesystem::remove(again);
   return 0;
 }

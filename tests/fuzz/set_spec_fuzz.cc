@@ -10,8 +10,10 @@
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // Built once: Scenario::defaults() resolves every key's default, most of an input's cost.
+  static const ft::Scenario kDefaults = ft::Scenario::defaults();
   const std::string arg = ft::fuzz::text(data, size);
-  ft::Scenario sc = ft::Scenario::defaults();
+  ft::Scenario sc = kDefaults;
   try {
     sc.set(arg);
   } catch (const ft::ScenarioError& e) {
@@ -21,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ft::fuzz::broken("--set: not a ScenarioError", ft::fuzz::unexpected(std::current_exception()));
   }
   const std::string key = arg.substr(0, arg.find('='));
-  ft::Scenario again = ft::Scenario::defaults();
+  ft::Scenario again = kDefaults;
   try {
     again.set(key, sc.text(key), "--set");
   } catch (...) {

@@ -14,8 +14,11 @@
 
 namespace {
 
+// Built once: Scenario::defaults() resolves every key's default, most of an input's cost.
+const ft::Scenario kDefaults = ft::Scenario::defaults();
+
 void expectAccepted(const ft::VarySpec& spec, const std::string& key, const std::string& value) {
-  ft::Scenario sc = ft::Scenario::defaults();
+  ft::Scenario sc = kDefaults;
   try {
     sc.set(key, value, "--vary " + spec.text);
   } catch (...) {
@@ -29,7 +32,7 @@ void expectAccepted(const ft::VarySpec& spec, const std::string& key, const std:
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string arg = ft::fuzz::text(data, size);
-  static const ft::Scenario base = ft::Scenario::defaults();
+  static const ft::Scenario& base = kDefaults;
   ft::VarySpec spec;
   try {
     spec = ft::parseVarySpec(arg, base);
