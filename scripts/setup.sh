@@ -12,7 +12,7 @@ packages="build-essential cmake pkg-config git ca-certificates
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   slurm-wlm munge
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
-  clang libclang-rt-14-dev"
+  clang libclang-rt-14-dev time"
 
 missing=""
 for p in $packages; do
