@@ -69,6 +69,7 @@ struct EstimatorHealth {
   bool param_out_of_bounds = false;   ///< the unclamped (kappa, mu) left [p_min, p_max]
   ParamVec p_raw = ParamVec::Ones();  ///< unclamped (kappa, mu) before any safety clamp [-]
   int rejected_readings = 0;          ///< non-finite readings kept from the estimator [-]
+  bool gps_fix_gated = false;         ///< the fix was held out by the GPS jump gate [-]
 };
 
 /// The loop's health checks (docs/design.md, section 2, "Safe stops"), consulted by the

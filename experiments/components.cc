@@ -45,7 +45,8 @@ LoopComponents::LoopComponents(const Scenario& sc)
   estimator = std::make_unique<MeasurementGuard>(
       estimatorRegistry()
           .get(estimator_name, "estimator")
-          .make(sc, EstimatorContext{model, *plant, fixed_params}));
+          .make(sc, EstimatorContext{model, *plant, fixed_params}),
+      gpsGateOptionsFrom(sc));
   controller = controllerRegistry()
                    .get(controller_name, "controller")
                    .make(sc, ControllerContext{model, reference, fixed_params});

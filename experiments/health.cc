@@ -117,6 +117,8 @@ std::string healthVerdict(const RunHealth& h) {
     add(std::to_string(h.estimator_qp_failures) + " estimator QP failures");
   if (h.readings_rejected > 0)
     add(std::to_string(h.readings_rejected) + " non-finite readings rejected");
+  if (h.gps_fixes_gated > 0)
+    add(std::to_string(h.gps_fixes_gated) + " GPS fixes held out by the jump gate");
   if (h.estimate_invalid_s > kTol)
     add("estimate untrusted for " + fixed(h.estimate_invalid_s, 1) + " s");
   if (h.gps_invalid_s > kTol) add("GPS invalid for " + fixed(h.gps_invalid_s, 1) + " s");
@@ -160,6 +162,7 @@ RunHealth computeHealth(const std::vector<SampleRecord>& samples,
     if (r.estimate.valid && r.estimator.qp_status != 0) ++h.estimator_qp_failures;
     if (r.controller.fallback) ++h.qp_failures;
     h.readings_rejected += r.estimator.rejected_readings;
+    if (r.estimator.gps_fix_gated) ++h.gps_fixes_gated;
     if (r.safe_stop != SafeStopReason::kNone && h.safe_stops.empty())
       h.safe_stops.push_back({r.t_s, r.safe_stop, {}});
     // After a safe stop the tractor stands by design: its lag is no longer a tracking figure.

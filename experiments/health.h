@@ -87,6 +87,7 @@ struct RunHealth {
   int estimator_qp_failures = 0;    ///< samples with a valid estimate and a failed estimator QP
   int qp_failures = 0;              ///< samples at which the controller fell back
   int readings_rejected = 0;        ///< non-finite readings kept from the estimator
+  int gps_fixes_gated = 0;          ///< fixes held out by the GPS jump gate
   int nonfinite_values = 0;         ///< non-finite recorded values where none is allowed
   std::vector<SafeStopEvent> safe_stops;  ///< at most one: a stop is for good
   /// When the time-based reference restarted within the run (Reference::restartedAt), and how far

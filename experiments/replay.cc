@@ -158,7 +158,8 @@ ReplayResult replayLog(const MeasurementLog& log, const Scenario& sc,
   const std::unique_ptr<Estimator> estimator = std::make_unique<MeasurementGuard>(
       estimatorRegistry()
           .get(name, "estimator")
-          .make(sc, EstimatorContext{model, no_truth, sc.getBool("nmpc.fixed_params")}));
+          .make(sc, EstimatorContext{model, no_truth, sc.getBool("nmpc.fixed_params")}),
+      gpsGateOptionsFrom(sc));
 
   // The loop's order at a sample (engine/simulator.cc): estimation, the command, preparation.
   using Clock = std::chrono::steady_clock;

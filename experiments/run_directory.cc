@@ -92,6 +92,7 @@ Json healthJson(const RunHealth& h) {
           {"estimator_qp_failures", h.estimator_qp_failures},
           {"qp_failures", h.qp_failures},
           {"readings_rejected", h.readings_rejected},
+          {"gps_fixes_gated", h.gps_fixes_gated},
           {"nonfinite_values", h.nonfinite_values},
           {"safe_stops", stops},
           {"reference_restart",

@@ -11,6 +11,7 @@
 #include "controller/reference_registry.h"
 #include "engine/simulator.h"
 #include "estimator/estimator_registry.h"
+#include "estimator/measurement_guard.h"
 #include "experiments/scenario.h"
 #include "terrain/soil.h"
 #include "vehicle/plant_registry.h"
@@ -203,6 +204,7 @@ std::vector<KeySpec> buildScenarioKeys() {
   std::vector<KeySpec> keys;
   std::map<std::string, std::string> owner;
   collect(keys, owner, "the loop", loopKeys());
+  collect(keys, owner, "the measurement guard", gpsGateKeys());
   collectAll(keys, owner, plantRegistry());
   collectAll(keys, owner, estimatorRegistry());
   collectAll(keys, owner, controllerRegistry());

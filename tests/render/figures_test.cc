@@ -20,7 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDuration_s = 30.0;
 constexpr double kTs_s = 0.2;
 constexpr int kSamples = 151;             // 0 to 30 s
 constexpr double kMinInkFraction = 0.01;  // a figure with less ink than this is blank
