@@ -5,6 +5,7 @@
 
 #include "engine/component_registry.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -78,21 +79,45 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 // ---- Suggestions -------------------------------------------------------------------------------
 
 /// Optimal-string-alignment distance: insertions, deletions, substitutions and swaps of
-/// neighbours each cost 1 (a swapped pair is the commonest typo).
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+/// neighbours each cost 1 (a swapped pair is the commonest typo) — exact up to `bound`, and
+/// bound + 1 for any larger distance. Only the band |i - j| <= bound of the table can hold a
+/// distance within the bound, and a row whose band is all beyond it ends the search, so a
+/// candidate costs O(length x bound) rather than O(length^2): an unknown key is compared with
+/// every key of the registry. `rows` is three rows of scratch, reused across candidates.
+std::size_t editDistance(const std::string& a, const std::string& b, std::size_t bound,
+                         std::vector<std::size_t> (&rows)[3]) {
+  const std::size_t n = a.size(), m = b.size();
+  const std::size_t beyond = bound + 1;
+  if ((n > m ? n - m : m - n) > bound) return beyond;
+  for (std::vector<std::size_t>& r : rows) r.assign(m + 1, beyond);
+  // rows[i % 3] is row i of the table; entries outside the band stay `beyond`.
+  for (std::size_t j = 0; j <= std::min(m, bound); ++j) rows[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    std::vector<std::size_t>& d = rows[i % 3];
+    const std::vector<std::size_t>& up = rows[(i + 2) % 3];
+    const std::vector<std::size_t>& up2 = rows[(i + 1) % 3];
+    const std::size_t lo = i > bound ? i - bound : 0;
+    const std::size_t hi = std::min(m, i + bound);
+    if (lo > 0) d[lo - 1] = beyond;
+    std::size_t row_min = beyond;
+    for (std::size_t j = lo; j <= hi; ++j) {
+      std::size_t v;
+      if (j == 0) {
+        v = i;
+      } else {
+        const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+        v = std::min({up[j] + 1, d[j - 1] + 1, up[j - 1] + cost});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+          v = std::min(v, up2[j - 2] + 1);
+        }
       }
+      d[j] = std::min(v, beyond);
+      row_min = std::min(row_min, d[j]);
     }
+    if (hi < m) d[hi + 1] = beyond;
+    if (row_min > bound) return beyond;
   }
-  return d[a.size()][b.size()];
+  return rows[n % 3][m];
 }
 
 std::string lastSegment(const std::string& name) { return splitDots(name).back(); }
@@ -106,8 +131,9 @@ std::vector<std::string> closest(const std::string& word,
   const std::size_t allowed = std::max<std::size_t>(1, std::min<std::size_t>(3, word.size() / 4));
   std::size_t best = allowed + 1;
   std::vector<std::string> out;
+  std::vector<std::size_t> rows[3];
   for (const std::string& c : candidates) {
-    const std::size_t d = editDistance(word, c);
+    const std::size_t d = editDistance(word, c, allowed, rows);
     if (d > allowed) continue;
     if (d < best) {
       best = d;
@@ -474,6 +500,66 @@ class YamlCollector {
   std::map<std::string, std::string> seen_;  ///< dotted name -> where it was first given
 };
 
+/// How many YAML documents a text holds, counted without building them.
+/// YAML::LoadAll is not used: in yaml-cpp 0.7 (Debian 12's) a document that starts with a token
+/// no value can begin with (",n\nA", found by the scenario_yaml fuzz target) is read as a null
+/// document that consumes nothing, again and again, so LoadAll never returns and its list of
+/// nulls grows until memory runs out (yaml-cpp's issue 1040, fixed upstream after 0.8). A
+/// document that starts where the one before it did is that case, and ends the count.
+struct DocumentCount {
+  int documents = 0;
+  bool stuck = false;
+  YAML::Mark stuck_at;      ///< where the parser stopped making progress
+  YAML::Mark second_start;  ///< the second document's root node
+};
+
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;  ///< each document's start ("---" where there is one)
+  std::vector<YAML::Mark> roots;   ///< each document's root node
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (roots.size() < starts.size()) roots.push_back(mark);
+  }
+};
+
+DocumentCount countDocuments(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  DocumentCount c;
+  while (parser.HandleNextDocument(counter)) {
+    ++c.documents;
+    const std::size_t n = counter.starts.size();
+    if (n > 1 && counter.starts[n - 1].pos == counter.starts[n - 2].pos) {
+      c.stuck = true;
+      c.stuck_at = counter.starts[n - 1];
+      break;
+    }
+  }
+  if (counter.roots.size() > 1) c.second_start = counter.roots[1];
+  return c;
+}
+
 FileRequest readScenarioFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw ScenarioError(path, "", "scenario file not found");
@@ -485,19 +571,24 @@ FileRequest readScenarioFile(const std::string& path) {
   content << in.rdbuf();
   if (!in) throw ScenarioError(path, "", "cannot read the scenario file");
 
-  std::vector<YAML::Node> documents;
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(content.str());
+    const DocumentCount count = countDocuments(content.str());
+    if (count.stuck) {
+      throw ScenarioError(at(path, count.stuck_at), "",
+                          "malformed YAML: a token that cannot begin a value");
+    }
+    if (count.documents > 1) {
+      throw ScenarioError(
+          at(path, count.second_start), "",
+          "a scenario file holds one YAML document, found " + std::to_string(count.documents));
+    }
+    if (count.documents == 0) return {};
+    document = YAML::Load(content.str());
   } catch (const YAML::Exception& e) {
     throw ScenarioError(at(path, e.mark), "", "malformed YAML: " + e.msg);
   }
-  if (documents.size() > 1) {
-    throw ScenarioError(
-        at(path, documents[1].Mark()), "",
-        "a scenario file holds one YAML document, found " + std::to_string(documents.size()));
-  }
-  if (documents.empty()) return {};
-  return YamlCollector(path).collect(documents.front());
+  return YamlCollector(path).collect(document);
 }
 
 // ---- Writing -----------------------------------------------------------------------------------

@@ -404,6 +404,15 @@ TEST_F(ScenarioFiles, MalformedYamlGivesTheParsersPosition) {
             scenarioPath() + ":1:1: expected a map of scenario keys, found a sequence");
 }
 
+// yaml-cpp 0.7's LoadAll never returns on a document that begins with a token no value begins
+// with (found by the scenario_yaml fuzz target); the reader must say what is wrong instead.
+TEST_F(ScenarioFiles, AStrayTokenIsMalformedYamlNotAHang) {
+  EXPECT_EQ(yamlError(",n\nA"),
+            scenarioPath() + ":1:1: malformed YAML: a token that cannot begin a value");
+  EXPECT_EQ(yamlError("seed: 1\n---\n,\n"),
+            scenarioPath() + ":3:1: malformed YAML: a token that cannot begin a value");
+}
+
 TEST(Scenario, SetWithoutEqualsIsAnError) {
   Scenario s = Scenario::defaults();
   EXPECT_EQ(errorOf([&] { s.set("nmpc.horizon"); }),
