@@ -294,7 +294,7 @@ TEST(ReferenceCsv, TheFirstStretchTighterThanARadiusIsFound) {
 
 class PaperPattern : public ::testing::Test {
  protected:
-  const PaperPatternOptions o;
+  const PaperPatternOptions o{};
   const Reference ref = Reference::paperPattern(o);
 };
 
