@@ -60,6 +60,26 @@ KeySpec choice(std::string name, std::vector<std::string> choices, std::string d
   return k;
 }
 
+std::vector<KeySpec> sensorFaultWindows(const std::string& prefix, const std::string& noun,
+                                        const std::string& freezes, const std::string& held) {
+  const std::string never = " from here; negative = never";
+  return {
+      real(prefix + ".stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: " + freezes + never),
+      real(prefix + ".stuck_duration_s", "s", 0.0, closed(0, 3600),
+           "fault: how long " + noun + " stays stuck"),
+      real(prefix + ".stale_start_s", "s", -1.0, closed(-1, 3600),
+           "fault: " + noun + " stops updating (" + held + ")" + never),
+      real(prefix + ".stale_duration_s", "s", 0.0, closed(0, 3600),
+           "fault: how long " + noun + " stays stale"),
+      real(prefix + ".nonfinite_start_s", "s", -1.0, closed(-1, 3600),
+           "fault: " + noun + " reads NaN (or +inf)" + never),
+      real(prefix + ".nonfinite_duration_s", "s", 0.0, closed(0, 3600),
+           "fault: how long " + noun + " reads non-finite"),
+      flag(prefix + ".nonfinite_inf", false,
+           "fault: " + noun + "'s non-finite reading is +inf rather than NaN"),
+  };
+}
+
 }  // namespace keys
 
 ScenarioError::ScenarioError(const std::string& where, const std::string& key,

@@ -9,6 +9,7 @@
 // Units are SI, except in keys whose names end in `_deg` or `_degps`, the only place degrees
 // exist; ScenarioReader::getRadians() converts those once, where they enter.
 
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -67,6 +68,19 @@ KeySpec flag(std::string name, bool default_value, std::string doc);
 KeySpec path(std::string name, std::string doc);
 KeySpec choice(std::string name, std::vector<std::string> choices, std::string default_value,
                std::string doc);
+
+/// Appends `more` to `to` (a component's key list built in parts).
+inline void append(std::vector<KeySpec>& to, std::vector<KeySpec> more) {
+  to.insert(to.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+}
+
+/// The three fault windows every noisy sensor has (vehicle/sensor_fault.h), as seven keys
+/// PREFIX.stuck_start_s, .stuck_duration_s, .stale_start_s, .stale_duration_s,
+/// .nonfinite_start_s, .nonfinite_duration_s and .nonfinite_inf. `noun` names the sensor in the
+/// docs ("the gyro"), `freezes` says what sticks ("the gyro's readings freeze") and `held` what a
+/// stale sensor keeps ("its last readings held").
+std::vector<KeySpec> sensorFaultWindows(const std::string& prefix, const std::string& noun,
+                                        const std::string& freezes, const std::string& held);
 
 }  // namespace keys
 

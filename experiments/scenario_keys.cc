@@ -25,7 +25,7 @@ using namespace keys;
 /// the start, the vehicle's geometry, the actuator bounds and the sensors.
 std::vector<KeySpec> loopKeys() {
   // clang-format off
-  return {
+  std::vector<KeySpec> k = {
     choice("stack", {"paper", "fieldtrack"}, "paper", "estimation and control stack: the paper's, or fieldtrack's beyond it; setting it applies the stack's layer of keys (`fieldtrack keys` lists them)"),
     choice("plant", plantRegistry().names(), "bullet", "simulated tractor (`fieldtrack components` describes each)"),
     choice("estimator", estimatorRegistry().names(), "mhe", "state and slip estimator (`fieldtrack components` describes each)"),
@@ -95,35 +95,35 @@ std::vector<KeySpec> loopKeys() {
     flag("sensors.steer_angle.noise", true, "false = the steering potentiometer without noise; the estimators still weigh it by its sigma"),
     real("sensors.steer_angle.bias_rad", "rad", 0.0, closed(-0.5, 0.5), "fault: calibration offset of the steering potentiometer, added to its reading"),
     real("sensors.steer_angle.scale", "", 1.0, closed(0, 10), "fault: gain error of the steering potentiometer (reading = scale · δ + bias + noise)"),
-    real("sensors.steer_angle.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the potentiometer's reading freezes from here; negative = never"),
-    real("sensors.steer_angle.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the potentiometer stays stuck"),
-    real("sensors.steer_angle.stale_start_s", "s", -1.0, closed(-1, 3600), "fault: the potentiometer stops updating (its last reading and time stamp held) from here; negative = never"),
-    real("sensors.steer_angle.stale_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the potentiometer stays stale"),
-    real("sensors.steer_angle.nonfinite_start_s", "s", -1.0, closed(-1, 3600), "fault: the potentiometer reads NaN (or +inf) from here; negative = never"),
-    real("sensors.steer_angle.nonfinite_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the potentiometer reads non-finite"),
-    flag("sensors.steer_angle.nonfinite_inf", false, "fault: the potentiometer's non-finite reading is +inf rather than NaN"),
+  };
+  // clang-format on
+  append(k, sensorFaultWindows("sensors.steer_angle", "the potentiometer",
+                               "the potentiometer's reading freezes",
+                               "its last reading and time stamp held"));
+  // clang-format off
+  append(k, {
     real("sensors.wheel_speed.sigma_mps", "m/s", 0.1, closed(0, 5), "wheel-speed sensor noise σ_u1"),
     flag("sensors.wheel_speed.noise", true, "false = the wheel-speed sensor without noise; the estimators still weigh it by its sigma"),
     real("sensors.wheel_speed.bias_mps", "m/s", 0.0, closed(-5, 5), "fault: offset of the wheel-speed sensor, added to its reading"),
     real("sensors.wheel_speed.scale", "", 1.0, closed(0, 10), "fault: gain error of the wheel-speed sensor, e.g. a wrong rolling radius"),
-    real("sensors.wheel_speed.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the wheel-speed reading freezes from here; negative = never"),
-    real("sensors.wheel_speed.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the wheel-speed sensor stays stuck"),
-    real("sensors.wheel_speed.stale_start_s", "s", -1.0, closed(-1, 3600), "fault: the wheel-speed sensor stops updating (its last reading and time stamp held) from here; negative = never"),
-    real("sensors.wheel_speed.stale_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the wheel-speed sensor stays stale"),
-    real("sensors.wheel_speed.nonfinite_start_s", "s", -1.0, closed(-1, 3600), "fault: the wheel-speed sensor reads NaN (or +inf) from here; negative = never"),
-    real("sensors.wheel_speed.nonfinite_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the wheel-speed sensor reads non-finite"),
-    flag("sensors.wheel_speed.nonfinite_inf", false, "fault: the wheel-speed sensor's non-finite reading is +inf rather than NaN"),
+  });
+  // clang-format on
+  append(k, sensorFaultWindows("sensors.wheel_speed", "the wheel-speed sensor",
+                               "the wheel-speed reading freezes",
+                               "its last reading and time stamp held"));
+  // clang-format off
+  append(k, {
     real("sensors.steer_rate.sigma_radps", "rad/s", 0.1, closed(0, 5), "steering-rate sensor noise σ_u2"),
     flag("sensors.steer_rate.noise", true, "false = the steering-rate sensor without noise; the estimators still weigh it by its sigma"),
     real("sensors.steer_rate.bias_radps", "rad/s", 0.0, closed(-1, 1), "fault: offset of the steering-rate sensor, added to its reading"),
     real("sensors.steer_rate.scale", "", 1.0, closed(0, 10), "fault: gain error of the steering-rate sensor"),
-    real("sensors.steer_rate.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the steering-rate reading freezes from here; negative = never"),
-    real("sensors.steer_rate.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the steering-rate sensor stays stuck"),
-    real("sensors.steer_rate.stale_start_s", "s", -1.0, closed(-1, 3600), "fault: the steering-rate sensor stops updating (its last reading and time stamp held) from here; negative = never"),
-    real("sensors.steer_rate.stale_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the steering-rate sensor stays stale"),
-    real("sensors.steer_rate.nonfinite_start_s", "s", -1.0, closed(-1, 3600), "fault: the steering-rate sensor reads NaN (or +inf) from here; negative = never"),
-    real("sensors.steer_rate.nonfinite_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the steering-rate sensor reads non-finite"),
-    flag("sensors.steer_rate.nonfinite_inf", false, "fault: the steering-rate sensor's non-finite reading is +inf rather than NaN"),
+  });
+  // clang-format on
+  append(k, sensorFaultWindows("sensors.steer_rate", "the steering-rate sensor",
+                               "the steering-rate reading freezes",
+                               "its last reading and time stamp held"));
+  // clang-format off
+  append(k, {
 
     real("health.bound_tolerance_mps", "m/s", 0.02, closed(0, 1), "health: a wheel-speed command this close to nmpc.speed_max_mps counts as at the bound"),
     real("health.speed_margin_mps", "m/s", 0.1, closed(0, 10), "health: a sample is traction-limited when the command is at the bound and the true ground speed is below the reference speed by more than this"),
@@ -139,8 +139,9 @@ std::vector<KeySpec> loopKeys() {
     real("safety.stall_s", "s", 10.0, closed(0, 3600), "safe stop when, commanded above safety.stall_speed_mps throughout this long, the GPS antenna moved less than safety.stall_distance_m; 0 = never"),
     real("safety.stall_distance_m", "m", 0.3, closed(0, 100), "distance below which a commanded tractor counts as not moving"),
     real("safety.stall_speed_mps", "m/s", 0.3, closed(0, 10), "wheel-speed command above which the tractor counts as commanded to move"),
-  };
+  });
   // clang-format on
+  return k;
 }
 
 bool sameSpec(const KeySpec& a, const KeySpec& b) {

@@ -134,26 +134,20 @@ PlantComponent bulletComponent() {
     real("sensors.gyro.bias_walk", "rad/s/sqrt(s)", 2e-5, closed(0, 1), "Bullet tractor: gyro bias instability, a random walk of this density"),
     real("sensors.gyro.bias_radps", "rad/s", 0.0, closed(-1, 1), "fault: offset of the gyro, added to each axis' reading"),
     real("sensors.gyro.scale", "", 1.0, closed(0, 10), "fault: scale error of the gyro, on each axis"),
-    real("sensors.gyro.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the gyro's readings freeze from here; negative = never"),
-    real("sensors.gyro.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the gyro stays stuck"),
-    real("sensors.gyro.stale_start_s", "s", -1.0, closed(-1, 3600), "fault: the gyro stops updating (its last readings held) from here; negative = never"),
-    real("sensors.gyro.stale_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the gyro stays stale"),
-    real("sensors.gyro.nonfinite_start_s", "s", -1.0, closed(-1, 3600), "fault: the gyro reads NaN (or +inf) from here; negative = never"),
-    real("sensors.gyro.nonfinite_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the gyro reads non-finite"),
-    flag("sensors.gyro.nonfinite_inf", false, "fault: the gyro's non-finite reading is +inf rather than NaN"),
+  };
+  // clang-format on
+  append(c.keys, sensorFaultWindows("sensors.gyro", "the gyro", "the gyro's readings freeze",
+                                    "its last readings held"));
+  // clang-format off
+  append(c.keys, {
     real("sensors.accel.noise_density", "m/s^2/sqrt(Hz)", 2e-3, closed(0, 10), "Bullet tractor: accelerometer white-noise density; the mean over Ts has σ = density / sqrt(Ts)"),
     real("sensors.accel.bias_walk", "m/s^2/sqrt(s)", 2e-4, closed(0, 10), "Bullet tractor: accelerometer bias instability, a random walk of this density"),
     real("sensors.accel.bias_mps2", "m/s^2", 0.0, closed(-10, 10), "fault: offset of the accelerometer, added to each axis' reading"),
     real("sensors.accel.scale", "", 1.0, closed(0, 10), "fault: scale error of the accelerometer, on each axis"),
-    real("sensors.accel.stuck_start_s", "s", -1.0, closed(-1, 3600), "fault: the accelerometer's readings freeze from here; negative = never"),
-    real("sensors.accel.stuck_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the accelerometer stays stuck"),
-    real("sensors.accel.stale_start_s", "s", -1.0, closed(-1, 3600), "fault: the accelerometer stops updating (its last readings held) from here; negative = never"),
-    real("sensors.accel.stale_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the accelerometer stays stale"),
-    real("sensors.accel.nonfinite_start_s", "s", -1.0, closed(-1, 3600), "fault: the accelerometer reads NaN (or +inf) from here; negative = never"),
-    real("sensors.accel.nonfinite_duration_s", "s", 0.0, closed(0, 3600), "fault: how long the accelerometer reads non-finite"),
-    flag("sensors.accel.nonfinite_inf", false, "fault: the accelerometer's non-finite reading is +inf rather than NaN"),
-  };
+  });
   // clang-format on
+  append(c.keys, sensorFaultWindows("sensors.accel", "the accelerometer",
+                                    "the accelerometer's readings freeze", "its last readings held"));
   c.make = [](const ScenarioReader& sc, const PlantContext& ctx) -> std::unique_ptr<Plant> {
     return std::make_unique<BulletPlant>(
         terrainOptionsFrom(sc, ctx.reference_min_m, ctx.reference_max_m), tractorOptionsFrom(sc),
