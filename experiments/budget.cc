@@ -443,6 +443,7 @@ int runBudget(const Scenario& base, const BudgetOptions& options) {
   batch.out_dir = options.out_dir;
   batch.plugins = options.plugins;
   batch.write_outputs = false;
+  batch.run_in_child = options.run_in_child;
   const int status = runBatch(base, batch);
   if (status != 0) return status;
 

@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,6 +50,9 @@ struct BudgetOptions {
   std::string out_dir;
   std::vector<std::string> plugins;  ///< plug-ins every run loads (absolute paths)
   BootstrapOptions bootstrap;
+  /// Each run forked from this process and run by this function (BatchOptions::run_in_child);
+  /// empty: each run execs the fieldtrack executable.
+  std::function<int(const std::vector<std::string>& argv)> run_in_child;
 };
 
 /// One metric of one row over the seeds.

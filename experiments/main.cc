@@ -365,6 +365,7 @@ void add(CLI::App& root, BudgetCommand& c) {
 
 int execute(BudgetCommand& c) {
   for (const ft::LoadedPlugin& p : ft::loadedPlugins()) c.options.plugins.push_back(p.path);
+  c.options.run_in_child = runInChild;
   return ft::runBudget(resolveScenario(c.scenario), c.options);
 }
 
