@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# ft_add_test(NAME [USES_STD_REGEX] SOURCES... LIBS ...): one GoogleTest binary, registered with
-# CTest.
+# ft_add_test(NAME [USES_STD_REGEX] [COST C] SOURCES... LIBS ...): one GoogleTest binary,
+# registered with CTest. COST (CTest's scheduling weight) puts a long test first, so that on a
+# clean tree, without CTest's timings of an earlier run, it does not start last and run alone.
 function(ft_add_test name)
-  cmake_parse_arguments(ARG "USES_STD_REGEX" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "USES_STD_REGEX" "COST" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   if(ARG_USES_STD_REGEX AND FIELDTRACK_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 at -O1 under ASan reports -Wmaybe-uninitialized inside <regex>: the std::function
@@ -21,7 +22,11 @@ function(ft_add_test name)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  set(cost 0)
+  if(ARG_COST)
+    set(cost ${ARG_COST})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" COST ${cost} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(engine)

@@ -64,8 +64,8 @@ target_compile_definitions(replay_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fie
 add_dependencies(replay_test fieldtrack)
 ft_add_test(health_test SOURCES health_test.cc LIBS ft_experiments)
 ft_add_test(fault_profile_test SOURCES fault_profile_test.cc LIBS ft_experiments)
-# The fault campaign's CI slice: 50 faulted runs, about a minute on two cores.
-ft_add_test(fault_campaign_test SOURCES fault_campaign_test.cc batch_test_support.cc
+# The fault campaign's CI slice: 50 faulted runs, 15 s on two cores (190 s under the sanitizers).
+ft_add_test(fault_campaign_test COST 1000 SOURCES fault_campaign_test.cc batch_test_support.cc
             LIBS nlohmann_json::nlohmann_json LABELS faults)
 target_compile_definitions(fault_campaign_test PRIVATE FIELDTRACK_EXE="$<TARGET_FILE:fieldtrack>")
 add_dependencies(fault_campaign_test fieldtrack)

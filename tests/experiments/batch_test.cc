@@ -191,35 +191,54 @@ pid_t startSlowBatchAndWaitForThreeRuns(const fs::path& root, const fs::path& di
   return pid;
 }
 
+/// Waits for a batch stopped by `signal` and checks what every stop must leave: the batch
+/// exits with 128 + signal, between 3 and runs - 1 runs are finished, and no stopped run is
+/// recorded as failed. Returns the finished runs' summary times; `log` gets the batch's output.
+std::map<fs::path, fs::file_time_type> expectStoppedBySignal(pid_t pid, int signal,
+                                                             const fs::path& root,
+                                                             const fs::path& dir, int runs,
+                                                             std::string& log) {
+  const int status = testing::waitFor(pid, 30.0);
+  unsetenv("FIELDTRACK_BATCH_WRAPPER");
+  log = readFile(root / "first.log");
+  EXPECT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 128 + signal) << log;
+  const auto finished = summaryTimes(dir);
+  EXPECT_GE(finished.size(), 3u);
+  EXPECT_LT(finished.size(), static_cast<std::size_t>(runs)) << log;
+  EXPECT_FALSE(fs::exists(dir / "batch.csv"));
+  for (int k = 0; k < runs; ++k) {
+    EXPECT_FALSE(fs::exists(dir / "runs" / std::to_string(k) / "failure.json"))
+        << "stopped run " << k << " recorded as failed";
+  }
+  return finished;
+}
+
+/// A rerun of the stopped batch finishes it without running a finished run again; returns its
+/// output.
+std::string expectRerunFinishes(const std::string& args, const fs::path& dir, int runs,
+                                const std::map<fs::path, fs::file_time_type>& finished) {
+  const auto r = fieldtrack(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(completeRuns(dir), runs);
+  for (const auto& [run, time] : finished) {
+    EXPECT_EQ(fs::last_write_time(run / "summary.json"), time) << run << " was run again";
+  }
+  return r.output;
+}
+
 TEST(Batch, AKilledBatchIsFinishedByARerunWithoutRedoingRuns) {
   const fs::path root = freshDir("ft_batch_kill");
   const fs::path dir = root / "b";
   constexpr int kRuns = 16;
-  std::string args;
+  std::string args, log;
   const pid_t pid = startSlowBatchAndWaitForThreeRuns(root, dir, kRuns, false, args);
   kill(pid, SIGTERM);
-  const int status = testing::waitFor(pid, 30.0);
-  unsetenv("FIELDTRACK_BATCH_WRAPPER");
-  const std::string log = readFile(root / "first.log");
-  ASSERT_TRUE(WIFEXITED(status)) << log;
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << log;
-  const auto finished = summaryTimes(dir);
-  EXPECT_GE(finished.size(), 3u);
-  EXPECT_LT(finished.size(), static_cast<std::size_t>(kRuns)) << log;
-  EXPECT_FALSE(fs::exists(dir / "batch.csv"));
-  for (int k = 0; k < kRuns; ++k) {
-    EXPECT_FALSE(fs::exists(dir / "runs" / std::to_string(k) / "failure.json"))
-        << "stopped run " << k << " recorded as failed";
-  }
+  const auto finished = expectStoppedBySignal(pid, SIGTERM, root, dir, kRuns, log);
 
-  const auto r = fieldtrack(args);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find(std::to_string(finished.size()) + " complete"), std::string::npos)
-      << r.output;
-  EXPECT_EQ(completeRuns(dir), kRuns);
-  for (const auto& [run, time] : finished) {
-    EXPECT_EQ(fs::last_write_time(run / "summary.json"), time) << run << " was run again";
-  }
+  const std::string output = expectRerunFinishes(args, dir, kRuns, finished);
+  EXPECT_NE(output.find(std::to_string(finished.size()) + " complete"), std::string::npos)
+      << output;
   EXPECT_EQ(readJson(dir / "batch_summary.json")["runs"]["ok"], kRuns);
 }
 
@@ -227,22 +246,15 @@ TEST(Batch, CtrlCStopsABatchKeepsFinishedRunsIntactAndItsSummarySaysIncomplete) 
   const fs::path root = freshDir("ft_batch_sigint");
   const fs::path dir = root / "b";
   constexpr int kRuns = 16;
-  std::string args;
+  std::string args, log;
   const pid_t pid = startSlowBatchAndWaitForThreeRuns(root, dir, kRuns, true, args);
   // Ctrl-C: SIGINT to the whole foreground group, the batch and its running children at once.
   kill(-pid, SIGINT);
-  const int status = testing::waitFor(pid, 30.0);
-  unsetenv("FIELDTRACK_BATCH_WRAPPER");
-  const std::string log = readFile(root / "first.log");
-  ASSERT_TRUE(WIFEXITED(status)) << log;
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT) << log;
+  const auto finished = expectStoppedBySignal(pid, SIGINT, root, dir, kRuns, log);
   EXPECT_NE(log.find("stopped by signal 2"), std::string::npos) << log;
 
   // Every finished run is whole: its summary reads, its samples end in a line end, and no
-  // temporary file is left anywhere; a stopped run is not recorded as failed.
-  const auto finished = summaryTimes(dir);
-  EXPECT_GE(finished.size(), 3u);
-  EXPECT_LT(finished.size(), static_cast<std::size_t>(kRuns)) << log;
+  // temporary file is left anywhere.
   for (const auto& [run, time] : finished) {
     EXPECT_NO_THROW(readJson(run / "summary.json")) << run;
     const std::string samples = readFile(run / "samples.csv");
@@ -251,25 +263,15 @@ TEST(Batch, CtrlCStopsABatchKeepsFinishedRunsIntactAndItsSummarySaysIncomplete) 
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
   }
-  for (int k = 0; k < kRuns; ++k) {
-    EXPECT_FALSE(fs::exists(dir / "runs" / std::to_string(k) / "failure.json"))
-        << "stopped run " << k << " recorded as failed";
-  }
   ASSERT_TRUE(fs::exists(dir / "batch_summary.json")) << log;
   const nlohmann::json summary = readJson(dir / "batch_summary.json");
   EXPECT_FALSE(summary["complete"].get<bool>());
   EXPECT_EQ(summary["stopped_by_signal"], SIGINT);
   EXPECT_EQ(summary["runs"]["ok"], finished.size());
   EXPECT_EQ(summary["runs"]["missing"], kRuns - finished.size());
-  EXPECT_FALSE(fs::exists(dir / "batch.csv"));
 
   // A rerun finishes the batch and its summary is complete, without the stop's mark.
-  const auto r = fieldtrack(args);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(completeRuns(dir), kRuns);
-  for (const auto& [run, time] : finished) {
-    EXPECT_EQ(fs::last_write_time(run / "summary.json"), time) << run << " was run again";
-  }
+  expectRerunFinishes(args, dir, kRuns, finished);
   const nlohmann::json done = readJson(dir / "batch_summary.json");
   EXPECT_TRUE(done["complete"].get<bool>());
   EXPECT_FALSE(done.contains("stopped_by_signal"));
