@@ -23,7 +23,7 @@ add_compile_options(-Wall -Wextra -Werror)
 # the test that meets it. Its own build directory (build-asan), never the Release one.
 set(FIELDTRACK_SANITIZE "" CACHE STRING "Sanitizers to build with (e.g. address,undefined); empty: none")
 # libFuzzer targets (tests/fuzz/), clang only: -fsanitize=fuzzer,address,undefined.
-option(FIELDTRACK_FUZZ "Build the libFuzzer targets of the parsers (clang, build-fuzz)" OFF)
+option(FIELDTRACK_FUZZ "Build the libFuzzer targets of the parsers (clang, build-san)" OFF)
 if(FIELDTRACK_FUZZ AND NOT FIELDTRACK_SANITIZE)
   set(FIELDTRACK_SANITIZE "address,undefined")
 endif()
