@@ -1,7 +1,8 @@
 # libFuzzer targets of the parsers (docs/design.md, "Sanitizer and fuzz builds"); only with
-# -DFIELDTRACK_FUZZ=ON and clang, in their own build directory (build-san, which scripts/sanitize.sh makes). Each target is one
-# reader and its contract; tests/fuzz/make_corpus.sh builds their seed corpora from a Release
-# build's own outputs, tests/fuzz/run_fuzzers.sh runs them.
+# -DFIELDTRACK_FUZZ=ON and clang, in their own build directory (build-san, which
+# scripts/sanitize.sh makes). Each target is one reader and its contract;
+# tests/fuzz/make_corpus.sh builds their seed corpora from a Release build's own outputs,
+# tests/fuzz/run_fuzzers.sh runs them.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FIELDTRACK_FUZZ needs clang (libFuzzer): CC=clang CXX=clang++ cmake ...")
 endif()
