@@ -300,6 +300,7 @@ struct Registry {
   std::map<std::string, std::string> sections;  ///< section name -> its first key
   std::vector<std::string> names;
   std::vector<Value> defaults;
+  std::size_t max_depth = 0;  ///< dotted segments of the deepest key
 };
 
 [[noreturn]] void registryBroken(const std::string& name, const std::string& why) {
@@ -350,6 +351,7 @@ Registry buildRegistry() {
     r.names.push_back(k.name);
     // Sections must be contiguous, so the nested YAML writes each one once.
     const std::vector<std::string> parts = splitDots(k.name);
+    r.max_depth = std::max(r.max_depth, parts.size());
     std::vector<std::string> sections;
     for (std::size_t s = 0; s + 1 < parts.size(); ++s) {
       sections.push_back(s ? sections.back() + "." + parts[s] : parts[s]);
@@ -488,7 +490,11 @@ class YamlCollector {
         continue;
       }
       const bool section = registry().sections.count(name) > 0;
-      if (value.IsMap() && (section || value.size() > 0)) {
+      // A map under a name that is no section is walked on to name the unknown key at its leaf
+      // (with the nearest key's suggestion), but never below the deepest key: an alias of a map
+      // inside itself (`a: &x {b: *x}`) is a cycle that would recurse for good.
+      const bool deeper_than_any_key = splitDots(name).size() >= registry().max_depth;
+      if (value.IsMap() && (section || (value.size() > 0 && !deeper_than_any_key))) {
         walk(value, name, request);
       } else if (!(section && value.IsNull())) {  // an empty section is harmless
         throwNotAKey(name, section ? value_at : key_at, nodeKind(value));

@@ -413,6 +413,16 @@ TEST_F(ScenarioFiles, AStrayTokenIsMalformedYamlNotAHang) {
             scenarioPath() + ":3:1: malformed YAML: a token that cannot begin a value");
 }
 
+// A map aliased inside itself is a cycle; walking it overflowed the stack (found by the
+// scenario_yaml fuzz target). It is an unknown key once it is nested deeper than any key.
+TEST_F(ScenarioFiles, AMapAliasedInsideItselfIsAnUnknownKeyNotAStackOverflow) {
+  const std::string e = yamlError("loop: &a\n  next: *a\n");
+  EXPECT_EQ(e.rfind(scenarioPath() + ":", 0), 0u) << e;
+  EXPECT_NE(e.find("unknown key 'loop.next"), std::string::npos) << e;
+  const std::string in_section = yamlError("nmpc: &a\n  next: *a\n");
+  EXPECT_NE(in_section.find("unknown key 'nmpc.next"), std::string::npos) << in_section;
+}
+
 TEST(Scenario, SetWithoutEqualsIsAnError) {
   Scenario s = Scenario::defaults();
   EXPECT_EQ(errorOf([&] { s.set("nmpc.horizon"); }),
