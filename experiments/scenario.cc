@@ -510,7 +510,7 @@ class YamlCollector {
 /// YAML::LoadAll is not used: in yaml-cpp 0.7 (Debian 12's) a document that starts with a token
 /// no value can begin with (",n\nA", found by the scenario_yaml fuzz target) is read as a null
 /// document that consumes nothing, again and again, so LoadAll never returns and its list of
-/// nulls grows until memory runs out (yaml-cpp's issue 1040, fixed upstream after 0.8). A
+/// nulls grows until memory runs out (a known yaml-cpp fault, mended upstream after 0.8). A
 /// document that starts where the one before it did is that case, and ends the count.
 struct DocumentCount {
   int documents = 0;
