@@ -90,6 +90,11 @@ void makeVideo(const std::string& dir, VideoArgs a) {
   std::printf("wrote %s/video.mp4: %d frames %dx%d at %g fps in %.1f s (%.1f frames/s; %s)\n",
               dir.c_str(), v.frames, a.options.width_px, a.options.height_px, a.options.fps,
               v.total_s, v.total_s > 0 ? v.frames / v.total_s : 0.0, v.renderer.c_str());
+  if (v.frames > 0) {
+    const double ms = 1e3 / v.frames;
+    std::printf("  wall ms a frame: scene %.1f (GL thread), overlay %.1f, encode %.1f\n",
+                v.scene_s * ms, v.overlay_s * ms, v.encode_s * ms);
+  }
 }
 
 ft::Scenario resolveScenario(const ScenarioArgs& a) {

@@ -474,11 +474,22 @@ void FieldScene::render(const SceneFrame& f) {
   drawTractor(f);
   drawSky(v);
 
+  // With one sample the image stays in fbo_ and readPixels() reads it there. A blit into
+  // OSMesa's own buffer and OSMesa's copy of it at glFinish cost 4.4 ms of CPU a 1280x720 frame
+  // (docs/results.md, "Speed"); glReadPixels from fbo_ is one copy.
+  if (samples_ == 1) {
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    return;
+  }
   // Resolve the samples into the context's output.
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, ctx_.outputFramebuffer());
   gl_.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+const std::uint8_t* FieldScene::readPixels() {
+  return samples_ == 1 ? ctx_.readFramebuffer(fbo_) : ctx_.readPixels();
 }
 
 void FieldScene::useProgram(const Program& p, const FrameView& v) {

@@ -76,9 +76,12 @@ class FieldScene {
   FieldScene(const FieldScene&) = delete;
   FieldScene& operator=(const FieldScene&) = delete;
 
-  /// Draws a frame and resolves it into context.outputFramebuffer(); read it with
-  /// context.readPixels().
+  /// Draws a frame; with more than one sample it resolves the frame into
+  /// context.outputFramebuffer(). Read it with readPixels().
   void render(const SceneFrame& frame);
+  /// Waits for the last frame and returns its pixels, as GlContext::readPixels() describes: from
+  /// the scene's own framebuffer with one sample, from the context's output with more.
+  const std::uint8_t* readPixels();
 
   const TractorModel& tractor() const { return tractor_; }
   const TerrainMesh& terrainMesh() const { return mesh_; }

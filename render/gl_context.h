@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "render/gl_api.h"
 
@@ -63,21 +64,25 @@ class GlContext {
   /// GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   std::string renderer() const { return gl::glString(api_, GL_RENDERER); }
 
-  /// The framebuffer that holds the finished frame: the scene resolves its multisampled image
-  /// into it with a blit (0, OSMesa's buffer, for osmesa; an FBO for egl).
+  /// The framebuffer that holds the finished frame: the scene resolves a multisampled image into
+  /// it with a blit (0, OSMesa's buffer, for osmesa; an FBO for egl).
   virtual GLuint outputFramebuffer() const = 0;
   /// Waits for the frame and returns its pixels: height() rows of width() RGBA pixels, bottom row
-  /// first. Valid until the next call; no allocation.
+  /// first. Valid until the next call of either read; no allocation.
   virtual const std::uint8_t* readPixels() = 0;
+  /// As readPixels(), for the colour attachment of `framebuffer`, an FBO of this context of
+  /// width() x height() single-sampled RGBA8 pixels, read with glReadPixels (which waits for it).
+  /// A scene drawn without multisampling is read so, with no resolve into the output.
+  const std::uint8_t* readFramebuffer(GLuint framebuffer);
 
  protected:
-  GlContext(GlBackend backend, int width, int height)
-      : backend_(backend), width_(width), height_(height) {}
+  GlContext(GlBackend backend, int width, int height);
   gl::Api api_;
 
  private:
   GlBackend backend_;
   int width_, height_;
+  std::vector<std::uint8_t> read_;  // readFramebuffer()'s pixels
 };
 
 /// Creates and makes current a context of the chosen backend. Throws GlError (for egl: when

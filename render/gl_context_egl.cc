@@ -1,8 +1,9 @@
 // The EGL backend on Mesa's surfaceless platform: no window system, no pbuffer; the context is
-// made current with EGL_NO_SURFACE (EGL_KHR_surfaceless_context) and the frame is resolved into a
-// framebuffer object of our own, read back with glReadPixels. libEGL.so.1 is loaded with dlopen
-// (see gl_context.h for why) and never unloaded: Mesa's drivers keep thread-local state and atexit
-// handlers, and unloading them under a live process is not safe.
+// made current with EGL_NO_SURFACE (EGL_KHR_surfaceless_context); a multisampled frame is resolved
+// into a framebuffer object of our own, and every frame is read back with glReadPixels
+// (GlContext::readFramebuffer).
+// libEGL.so.1 is loaded with dlopen (see gl_context.h for why) and never unloaded: Mesa's drivers
+// keep thread-local state and atexit handlers, and unloading them under a live process is not safe.
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -78,9 +79,7 @@ void* eglProc(const char* name, void* user) {
 class EglContext final : public GlContext {
  public:
   explicit EglContext(const GlContextOptions& o)
-      : GlContext(GlBackend::kEgl, o.width_px, o.height_px),
-        egl_(eglApi()),
-        pixels_(static_cast<std::size_t>(o.width_px) * o.height_px * 4) {
+      : GlContext(GlBackend::kEgl, o.width_px, o.height_px), egl_(eglApi()) {
     const char* client = egl_.QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!hasExtension(client, "EGL_MESA_platform_surfaceless")) {
       throw GlError(
@@ -104,12 +103,7 @@ class EglContext final : public GlContext {
   ~EglContext() override { release(); }
 
   GLuint outputFramebuffer() const override { return fbo_; }
-  const std::uint8_t* readPixels() override {
-    api_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-    api_.PixelStorei(GL_PACK_ALIGNMENT, 4);
-    api_.ReadPixels(0, 0, width(), height(), GL_RGBA, GL_UNSIGNED_BYTE, pixels_.data());
-    return pixels_.data();
-  }
+  const std::uint8_t* readPixels() override { return readFramebuffer(fbo_); }
 
  private:
   void create() {
@@ -180,7 +174,6 @@ class EglContext final : public GlContext {
   EGLContext context_ = EGL_NO_CONTEXT;
   bool current_ = false;
   GLuint fbo_ = 0, colour_ = 0;
-  std::vector<std::uint8_t> pixels_;
 };
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The OSMesa backend: a 3.3 core context (OSMesaCreateContextAttribs) rendering into a buffer we
 // own. OSMesa's buffer is bottom-up RGBA, exactly what GlContext::readPixels promises, so the
 // finished frame is read in place after glFinish, without a copy. The context's own framebuffer
-// has no depth: the scene draws into a multisampled FBO and resolves into this buffer.
+// has no depth: the scene draws into an FBO of its own, resolves a multisampled frame into this
+// buffer and reads a single-sampled one from the FBO directly (FieldScene::readPixels).
 
 // gl_context.h (the Khronos core header) comes before osmesa.h: osmesa.h pulls in the legacy
 // GL/gl.h, which would otherwise hide glcorearb.h's GL 1.x function-pointer types.

@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "engine/angles.h"
@@ -293,37 +298,38 @@ void VideoFrameRenderer::renderScene(double t_s, double dt_s) {
 }
 
 const std::uint8_t* VideoFrameRenderer::finishScene() {
-  scene_pixels_ = context_->readPixels();
+  scene_pixels_ = scene_->readPixels();
   return scene_pixels_;
 }
 
 const cv::Mat& VideoFrameRenderer::composeFrame(double t_s) {
   const std::uint8_t* pixels = scene_pixels_ ? scene_pixels_ : finishScene();
+  return composeFrame(pixels, now_, t_s);
+}
+
+const cv::Mat& VideoFrameRenderer::composeFrame(const std::uint8_t* pixels, const TrackState& now,
+                                                double t_s) {
   if (options_.edge_antialiasing) {
     flipToBgraAntiAliased(pixels, options_.width_px, options_.height_px, bgra_, luma_);
   } else {
     flipToBgra(pixels, options_.width_px, options_.height_px, bgra_);
   }
   cairo_surface_mark_dirty(surface_);
-  overlay_.draw(cr_, track_, now_, t_s);
+  overlay_.draw(cr_, track_, now, t_s);
   cairo_surface_flush(surface_);
   return bgra_;
 }
 
-VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const VideoOptions& options,
-                      const std::string& path) {
+namespace {
+
+/// The frame loop with every step on the calling thread: scene, readback, compose, submit.
+void writeFramesInLoop(VideoFrameRenderer& r, VideoEncoder& encoder, double t0, int frames,
+                       double fps, VideoStats& stats) {
   using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
-  VideoFrameRenderer r(terrain, track, options);
-  VideoEncoder encoder(path, encoderOptions(options));
-  VideoStats stats;
-  stats.renderer = r.context().renderer();
-  const double t0 = track.startTime();
-  const int frames = static_cast<int>(std::floor((track.endTime() - t0) * options.fps + 1e-9)) + 1;
   for (int i = 0; i < frames; ++i) {
-    const double t = t0 + i / options.fps;
+    const double t = t0 + i / fps;
     const auto a = Clock::now();
-    r.renderScene(t, i == 0 ? 0.0 : 1.0 / options.fps);
+    r.renderScene(t, i == 0 ? 0.0 : 1.0 / fps);
     r.finishScene();
     const auto b = Clock::now();
     const cv::Mat& frame = r.composeFrame(t);
@@ -331,6 +337,125 @@ VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const Video
     const auto c = Clock::now();
     stats.scene_s += seconds(a, b);
     stats.overlay_s += seconds(b, c);
+  }
+}
+
+/// The frame loop as a two-stage pipeline: the calling thread, which holds the GL context, draws
+/// frame i+1 while a compose thread flips, blends and overlays frame i and hands it to the
+/// encoder. Between them is one copy of the scene's pixels (a memcpy of 3.7 MB at 1280x720, far
+/// less than the compose it lets overlap the scene). The frames and the file are those of
+/// writeFramesInLoop: each stage runs the same code on the same data, in frame order.
+class ComposePipeline {
+ public:
+  ComposePipeline(VideoFrameRenderer& r, VideoEncoder& encoder, std::size_t frame_bytes)
+      : r_(r), encoder_(encoder), pixels_(frame_bytes), worker_([this] { work(); }) {}
+  ~ComposePipeline() { finish(); }
+  ComposePipeline(const ComposePipeline&) = delete;
+  ComposePipeline& operator=(const ComposePipeline&) = delete;
+
+  /// Copies the finished scene and its state once the compose thread is done with the last
+  /// frame; rethrows what the compose thread threw.
+  void push(const std::uint8_t* pixels, const TrackState& now, double t_s) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return !full_ || error_; });
+    if (error_) std::rethrow_exception(error_);
+    std::memcpy(pixels_.data(), pixels, pixels_.size());
+    now_ = now;
+    t_s_ = t_s;
+    full_ = true;
+    changed_.notify_all();
+  }
+
+  /// Waits for the last frame, stops the compose thread and rethrows what it threw.
+  void finish() {
+    if (!worker_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+      changed_.notify_all();
+    }
+    worker_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+  double composeSeconds() const { return compose_s_; }
+
+ private:
+  void work() {
+    using Clock = std::chrono::steady_clock;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [this] { return full_ || done_; });
+        if (!full_) return;  // done, nothing left
+      }
+      // The slot is this thread's until full_ is cleared: push() waits for that.
+      try {
+        const auto a = Clock::now();
+        const cv::Mat& frame = r_.composeFrame(pixels_.data(), now_, t_s_);
+        encoder_.submitBgra(frame.data, static_cast<int>(frame.step[0]));
+        compose_s_ += seconds(a, Clock::now());
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = std::current_exception();
+        full_ = false;
+        changed_.notify_all();
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      full_ = false;
+      changed_.notify_all();
+    }
+  }
+
+  VideoFrameRenderer& r_;
+  VideoEncoder& encoder_;
+  std::vector<std::uint8_t> pixels_;
+  TrackState now_;
+  double t_s_ = 0.0;
+  double compose_s_ = 0.0;  // written by the compose thread, read after the join
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool full_ = false;  // pixels_ hold a frame the compose thread has not finished
+  bool done_ = false;
+  std::exception_ptr error_;
+  std::thread worker_;  // last: starts once the members above exist
+};
+
+/// The pipelined frame loop (ComposePipeline).
+void writeFramesPipelined(VideoFrameRenderer& r, VideoEncoder& encoder, double t0, int frames,
+                          double fps, const VideoOptions& o, VideoStats& stats) {
+  using Clock = std::chrono::steady_clock;
+  ComposePipeline pipeline(r, encoder, static_cast<std::size_t>(o.width_px) * o.height_px * 4);
+  for (int i = 0; i < frames; ++i) {
+    const double t = t0 + i / fps;
+    const auto a = Clock::now();
+    r.renderScene(t, i == 0 ? 0.0 : 1.0 / fps);
+    const std::uint8_t* pixels = r.finishScene();
+    stats.scene_s += seconds(a, Clock::now());
+    pipeline.push(pixels, r.sceneState(), t);
+  }
+  pipeline.finish();
+  stats.overlay_s = pipeline.composeSeconds();
+}
+
+}  // namespace
+
+VideoStats writeVideo(const Terrain& terrain, const RunTrack& track, const VideoOptions& options,
+                      const std::string& path) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  VideoFrameRenderer r(terrain, track, options);
+  const EncoderOptions eo = encoderOptions(options);
+  VideoEncoder encoder(path, eo);
+  VideoStats stats;
+  stats.renderer = r.context().renderer();
+  const double t0 = track.startTime();
+  const int frames = static_cast<int>(std::floor((track.endTime() - t0) * options.fps + 1e-9)) + 1;
+  if (eo.threaded && options.compose_thread) {
+    writeFramesPipelined(r, encoder, t0, frames, options.fps, options, stats);
+  } else {
+    writeFramesInLoop(r, encoder, t0, frames, options.fps, stats);
   }
   encoder.close();
   stats.encode_s = encoder.encodeSeconds();

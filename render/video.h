@@ -9,16 +9,18 @@
 // a top-down BGRA image (Cairo's ARGB32 layout on little-endian machines), the overlay is drawn
 // on it in place, and the encoder converts it to yuv420p. Every buffer is allocated once.
 //
-// Encoding runs on the encoder's worker thread (VideoEncoder, a ring of `encoder_queue_frames`
-// frames): frame i encodes while frame i+1 renders. x264's threads wait on each other and on its
-// lookahead for part of every frame, and llvmpipe's wait for the main thread's vertex work;
-// overlapped, each fills the other's idle time (docs/results.md has the figures).
+// Three stages overlap: the calling thread, which holds the GL context, draws frame i+2 while a
+// compose thread flips, blends and overlays frame i+1 (from a copy of its pixels) and the
+// encoder's worker thread (VideoEncoder, a ring of `encoder_queue_frames` frames) encodes frame
+// i. x264's threads wait on each other and on its lookahead for part of every frame, llvmpipe's
+// wait for the calling thread's vertex work, and the compose is single-threaded; overlapped,
+// each fills the others' idle time (docs/results.md has the figures). The frames and the file are
+// the same as with every stage in one loop.
 //
 // Threads: llvmpipe and x264 each start threads per core. With `single_thread` (batches, where
 // every core runs a simulation already) LP_NUM_THREADS=1 is set before the context is made and
-// x264 runs one thread; a process whose environment already
-// says LP_NUM_THREADS=1 (a batch's child) is treated the same, and frames are encoded in the
-// loop, without the worker.
+// x264 runs one thread; a process whose environment already says LP_NUM_THREADS=1 (a batch's
+// child) is treated the same, and every stage runs in one loop on the calling thread.
 
 #include <opencv2/core.hpp>
 
@@ -51,7 +53,10 @@ struct VideoOptions {
   /// 2 ms a 1280x720 frame.
   bool edge_antialiasing = true;
   bool single_thread = false;  ///< one thread each for llvmpipe and x264 (see above)
-  double camera_lag_s = 0.8;   ///< time constant of the chase camera's heading [s], >= 0
+  /// Compose on a thread of its own while the next scene draws (see above); ignored, and every
+  /// stage in one loop, with `single_thread`.
+  bool compose_thread = true;
+  double camera_lag_s = 0.8;  ///< time constant of the chase camera's heading [s], >= 0
   /// x264's preset (one of kX264Presets): the encoder's speed against the file's size.
   std::string x264_preset = EncoderOptions().preset;
   int x264_threads = 0;          ///< x264's threads, 0 = x264 chooses (1.5 per core)
@@ -78,9 +83,9 @@ EncoderOptions encoderOptions(const VideoOptions& o);
 /// Wall time spent in each part of the frame path [s].
 struct VideoStats {
   int frames = 0;
-  double scene_s = 0.0;    ///< GL drawing and readback
+  double scene_s = 0.0;    ///< GL drawing and readback, on the calling thread
   double overlay_s = 0.0;  ///< flip and convert, Cairo overlay, yuv420p conversion (and any wait
-                           ///< for a free encoder slot)
+                           ///< for a free encoder slot), on the compose thread when there is one
   double encode_s = 0.0;   ///< x264 and the muxer, on the encoder's thread (overlaps the rest)
   double total_s = 0.0;
   std::string renderer;  ///< GL_RENDERER
@@ -104,6 +109,12 @@ class VideoFrameRenderer {
   /// blend when the options ask for it, and draws the overlay for time t: the frame as top-down
   /// BGRA (valid until the next call).
   const cv::Mat& composeFrame(double t_s);
+  /// As composeFrame(t_s), for a copy of an earlier scene's pixels and sceneState(). It touches
+  /// no GL state, so one other thread may call it while this thread draws the next scene; never
+  /// two calls of either composeFrame at once.
+  const cv::Mat& composeFrame(const std::uint8_t* pixels, const TrackState& now, double t_s);
+  /// The record's state at the time of the last renderScene().
+  const TrackState& sceneState() const { return now_; }
 
   GlContext& context() { return *context_; }
   FieldScene& scene() { return *scene_; }

@@ -99,7 +99,7 @@ TEST_P(SceneTest, TractorSkyAndGroundHaveTheirColours) {
   const Terrain terrain = flatField(SoilType::kWetGrass);
   FieldScene scene(*context_, terrain);
   scene.render(sideView(terrain, scene.tractor(), 0.0));
-  const std::uint8_t* img = context_->readPixels();
+  const std::uint8_t* img = scene.readPixels();
   // The image centre looks at the bonnet's right side: red, lit by the sun from the south-east.
   const Rgb bonnet = pixel(img, kWidth / 2, kHeight / 2);
   EXPECT_GT(bonnet.r, 90) << bonnet;
@@ -121,7 +121,7 @@ TEST_P(SceneTest, TheTractorIsDrawnWhereItsPoseIs) {
   FieldScene scene(*context_, terrain);
   // Moved 6 m east, the bonnet leaves the image centre, which then sees the ground behind it.
   scene.render(sideView(terrain, scene.tractor(), 6.0));
-  const Rgb centre = pixel(context_->readPixels(), kWidth / 2, kHeight / 2);
+  const Rgb centre = pixel(scene.readPixels(), kWidth / 2, kHeight / 2);
   EXPECT_GT(centre.g, centre.r) << centre;
 }
 
@@ -129,7 +129,7 @@ TEST_P(SceneTest, MudIsBrown) {
   const Terrain terrain = flatField(SoilType::kMud);
   FieldScene scene(*context_, terrain);
   scene.render(sideView(terrain, scene.tractor(), 0.0));
-  const Rgb ground = pixel(context_->readPixels(), kWidth / 2, kHeight - 3);
+  const Rgb ground = pixel(scene.readPixels(), kWidth / 2, kHeight - 3);
   EXPECT_GT(ground.r, ground.g + 15) << ground;
   EXPECT_GT(ground.g, ground.b + 10) << ground;
 }
@@ -164,7 +164,7 @@ TEST_P(SceneTest, MultisamplingSoftensTheTractorsEdges) {
     SceneFrame f = sideView(terrain, scene.tractor(), 0.0);
     f.tractor.yaw_rad = 0.3;  // slanted edges
     scene.render(f);
-    steps[i] = blendedSteps(context_->readPixels());
+    steps[i] = blendedSteps(scene.readPixels());
     RecordProperty(i == 0 ? "blended_steps_1_sample" : "blended_steps_4_samples", steps[i]);
   }
   EXPECT_GT(steps[1], steps[0] * 3 / 2) << "1 sample: " << steps[0] << ", 4: " << steps[1];
@@ -181,7 +181,7 @@ TEST_P(SceneTest, TheEdgeBlendSoftensTheTractorsEdges) {
   SceneFrame f = sideView(terrain, scene.tractor(), 0.0);
   f.tractor.yaw_rad = 0.3;  // slanted edges
   scene.render(f);
-  const std::uint8_t* img = context_->readPixels();
+  const std::uint8_t* img = scene.readPixels();
   cv::Mat plain(kHeight, kWidth, CV_8UC4), blended(kHeight, kWidth, CV_8UC4);
   std::vector<std::uint8_t> scratch;
   flipToBgra(img, kWidth, kHeight, plain);

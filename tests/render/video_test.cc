@@ -181,6 +181,29 @@ TEST(Video, EncodesTheSameFramesWithAndWithoutTheWorker) {
   }
 }
 
+TEST(Video, TheComposeThreadWritesTheFileOfTheSingleLoop) {
+  // The pipeline composes frame i on its own thread while frame i+1 draws; the frames, and with
+  // them x264's output, must be those of the loop that does one thing after the other.
+  const Terrain terrain(testing::paperField());
+  const RunTrack track = testing::circleTrack(1.6);
+  std::string bytes[2];
+  for (int pipelined = 0; pipelined < 2; ++pipelined) {
+    VideoOptions o;
+    o.width_px = 320;
+    o.height_px = 240;
+    o.fps = 20.0;
+    o.compose_thread = pipelined == 1;
+    const fs::path path = tempVideo("pipeline" + std::to_string(pipelined));
+    EXPECT_EQ(writeVideo(terrain, track, o, path.string()).frames, 33);
+    std::ifstream in(path, std::ios::binary);
+    bytes[pipelined].assign(std::istreambuf_iterator<char>(in), {});
+    fs::remove(path);
+  }
+  ASSERT_GT(bytes[0].size(), 1000u);
+  EXPECT_TRUE(bytes[0] == bytes[1]) << "the files differ: " << bytes[0].size() << " and "
+                                    << bytes[1].size() << " bytes";
+}
+
 TEST(Video, DecodesToTheExpectedFramesAndSize) {
   const fs::path path = tempVideo("decode");
   const VideoStats stats = writeCircleVideo(path);
