@@ -349,7 +349,9 @@ class ComposePipeline {
  public:
   ComposePipeline(VideoFrameRenderer& r, VideoEncoder& encoder, std::size_t frame_bytes)
       : r_(r), encoder_(encoder), pixels_(frame_bytes), worker_([this] { work(); }) {}
-  ~ComposePipeline() { finish(); }
+  /// Stops the compose thread; an error of its own is dropped here (finish() reports it), since
+  /// the destructor runs only early when the drawing thread is already unwinding.
+  ~ComposePipeline() { stop(); }
   ComposePipeline(const ComposePipeline&) = delete;
   ComposePipeline& operator=(const ComposePipeline&) = delete;
 
@@ -368,6 +370,14 @@ class ComposePipeline {
 
   /// Waits for the last frame, stops the compose thread and rethrows what it threw.
   void finish() {
+    stop();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+  double composeSeconds() const { return compose_s_; }
+
+ private:
+  void stop() {
     if (!worker_.joinable()) return;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -375,12 +385,8 @@ class ComposePipeline {
       changed_.notify_all();
     }
     worker_.join();
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   }
 
-  double composeSeconds() const { return compose_s_; }
-
- private:
   void work() {
     using Clock = std::chrono::steady_clock;
     for (;;) {
