@@ -7,8 +7,106 @@
 #include <cstddef>
 #include <limits>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define FT_QP_AVX2_KERNELS 1
+#include <immintrin.h>
+#else
+#define FT_QP_AVX2_KERNELS 0
+#endif
+
 namespace ft::ocp {
 namespace {
+
+// The factorization with the baseline kernels (two lanes, the build's own instruction set).
+namespace baseline {
+namespace K = kernels;
+#include "engine/ocp/factorize_body.inc"
+}  // namespace baseline
+
+#if FT_QP_AVX2_KERNELS
+// The same factorization with kernels four lanes wide, compiled for AVX2 and called only where
+// the CPU has it. AVX2 without FMA: every product and every sum is rounded as in the baseline
+// kernels, in the same order (dense_kernels.h), so both give the same bits; a test checks it.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+namespace avx2 {
+namespace K {
+
+inline void copy(double* y, const double* x, int lo, int hi) {
+  int i = lo;
+  for (; i + 4 <= hi; i += 4) _mm256_storeu_pd(y + i, _mm256_loadu_pd(x + i));
+  for (; i < hi; ++i) y[i] = x[i];
+}
+
+inline void scale(double* y, double v, int lo, int hi) {
+  const __m256d a = _mm256_set1_pd(v);
+  int i = lo;
+  for (; i + 4 <= hi; i += 4) _mm256_storeu_pd(y + i, _mm256_mul_pd(_mm256_loadu_pd(y + i), a));
+  for (; i < hi; ++i) y[i] *= v;
+}
+
+inline void subScaled(double* y, const double* c, double v, int lo, int hi) {
+  const __m256d a = _mm256_set1_pd(v);
+  int i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    _mm256_storeu_pd(
+        y + i, _mm256_sub_pd(_mm256_loadu_pd(y + i), _mm256_mul_pd(a, _mm256_loadu_pd(c + i))));
+  }
+  if (i + 2 <= hi) {
+    _mm_storeu_pd(y + i, _mm_sub_pd(_mm_loadu_pd(y + i),
+                                    _mm_mul_pd(_mm256_castpd256_pd128(a), _mm_loadu_pd(c + i))));
+    i += 2;
+  }
+  if (i < hi) y[i] -= v * c[i];
+}
+
+/// y[i] -= v0 c0[i] + v1 c1[i] + v2 c2[i] + v3 c3[i], the sum taken left to right as in
+/// kernels::subCombination4.
+inline void subCombination4(double* y, const double* c0, const double* c1, const double* c2,
+                            const double* c3, double v0, double v1, double v2, double v3, int lo,
+                            int hi) {
+  const __m256d a0 = _mm256_set1_pd(v0), a1 = _mm256_set1_pd(v1), a2 = _mm256_set1_pd(v2),
+                a3 = _mm256_set1_pd(v3);
+  int i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    __m256d t = _mm256_mul_pd(a0, _mm256_loadu_pd(c0 + i));
+    t = _mm256_add_pd(t, _mm256_mul_pd(a1, _mm256_loadu_pd(c1 + i)));
+    t = _mm256_add_pd(t, _mm256_mul_pd(a2, _mm256_loadu_pd(c2 + i)));
+    t = _mm256_add_pd(t, _mm256_mul_pd(a3, _mm256_loadu_pd(c3 + i)));
+    _mm256_storeu_pd(y + i, _mm256_sub_pd(_mm256_loadu_pd(y + i), t));
+  }
+  if (i + 2 <= hi) {
+    __m128d t = _mm_mul_pd(_mm256_castpd256_pd128(a0), _mm_loadu_pd(c0 + i));
+    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a1), _mm_loadu_pd(c1 + i)));
+    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a2), _mm_loadu_pd(c2 + i)));
+    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a3), _mm_loadu_pd(c3 + i)));
+    _mm_storeu_pd(y + i, _mm_sub_pd(_mm_loadu_pd(y + i), t));
+    i += 2;
+  }
+  if (i < hi) y[i] -= v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
+}
+
+}  // namespace K
+#include "engine/ocp/factorize_body.inc"
+}  // namespace avx2
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+
+bool cpuHasAvx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+#endif
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -145,68 +243,21 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   if (n_ != n) return stats_.status = QpStatus::kInvalidDimensions;
   if (!allFinite(H)) return stats_.status = QpStatus::kNonFinite;
 
-  // Left-looking Cholesky, H = L L': column k of L is column k of H less the combination of the
-  // previous columns with the weights L(k, 0..k-1), taken four columns at a time as elementwise
-  // updates over contiguous columns (vectorized without reassociating any sum), then scaled.
-  const std::ptrdiff_t ld = L_.rows();
-  double* const L = L_.data();
-  auto col = [ld](double* M, int j) { return M + j * ld; };
-  for (int k = 0; k < n; ++k) {
-    double* __restrict y = col(L, k);
-    const double* h = H.data() + k * H.outerStride();
-    kernels::copy(y, h, k, n);
-    int j = 0;
-    for (; j + 4 <= k; j += 4) {
-      const double* __restrict c0 = col(L, j);
-      const double* __restrict c1 = c0 + ld;
-      const double* __restrict c2 = c1 + ld;
-      const double* __restrict c3 = c2 + ld;
-      kernels::subCombination4(y, c0, c1, c2, c3, c0[k], c1[k], c2[k], c3[k], k, n);
-    }
-    for (; j < k; ++j) {
-      const double* c = col(L, j);
-      kernels::subScaled(y, c, c[k], k, n);
-    }
-    const double pivot = y[k];
-    const double hkk = h[k];
-    if (!(hkk > 0.0) || !(pivot > opts_.positive_definite_tolerance * hkk)) {
-      return stats_.status = QpStatus::kNotConvex;
-    }
-    const double lkk = std::sqrt(pivot);
-    const double inv = 1.0 / lkk;
-    y[k] = lkk;
-    kernels::scale(y, inv, k + 1, n);
+  // H = L L' (left-looking Cholesky) and J0 = L^{-T}: factorize_body.inc.
+  bool ok;
+#if FT_QP_AVX2_KERNELS
+  if (opts_.avx2_kernels && cpuHasAvx2()) {
+    ok = avx2::choleskyAndInverse(H.data(), H.outerStride(), n, opts_.positive_definite_tolerance,
+                                  L_.data(), L_.rows(), J0_.data(), J0_.rows(), J0t_.data(),
+                                  J0t_.rows());
+  } else
+#endif
+  {
+    ok = baseline::choleskyAndInverse(H.data(), H.outerStride(), n,
+                                      opts_.positive_definite_tolerance, L_.data(), L_.rows(),
+                                      J0_.data(), J0_.rows(), J0t_.data(), J0t_.rows());
   }
-
-  // J0 = L^{-T}, upper triangular, column by column: row k of L^{-1} is
-  // (e_k' - sum_{j<k} L(k, j) row j of L^{-1}) / L(k, k), so column k of J0 is the same
-  // combination of the previous (contiguous) columns of J0, again four at a time. Row k of J0'
-  // is written as column k of J0 is finished.
-  double* const J0 = J0_.data();
-  double* const J0t = J0t_.data();
-  const std::ptrdiff_t ldj = J0_.rows();
-  const std::ptrdiff_t ldt = J0t_.rows();
-  // Below the diagonal J0 and above it J0' hold zeros from construction: nothing ever writes
-  // there (any n), so only the triangles are written.
-  for (int k = 0; k < n; ++k) {
-    double* __restrict y = J0 + k * ldj;
-    for (int i = 0; i < k; ++i) y[i] = 0.0;
-    int j = 0;
-    for (; j + 4 <= k; j += 4) {
-      const double* __restrict c0 = J0 + j * ldj;
-      const double* __restrict c1 = c0 + ldj;
-      const double* __restrict c2 = c1 + ldj;
-      const double* __restrict c3 = c2 + ldj;
-      kernels::subCombination4(y, c0, c1, c2, c3, L[k + j * ld], L[k + (j + 1) * ld],
-                               L[k + (j + 2) * ld], L[k + (j + 3) * ld], 0, j + 4);
-    }
-    for (; j < k; ++j) kernels::subScaled(y, J0 + j * ldj, L[k + j * ld], 0, j + 1);
-    const double inv = 1.0 / L[k + k * ld];
-    kernels::scale(y, inv, 0, k);
-    y[k] = inv;
-    double* t = J0t + k;
-    for (int i = 0; i <= k; ++i) t[i * ldt] = y[i];
-  }
+  if (!ok) return stats_.status = QpStatus::kNotConvex;
   j0_frobenius_ = J0_.topLeftCorner(n, n).norm();
   factorized_ = true;
   return stats_.status = QpStatus::kOptimal;

@@ -347,6 +347,35 @@ TEST(DenseQpSolver, SmallProblemsMatchBruteForceEnumeration) {
               with_active, kProblems);
 }
 
+TEST(DenseQpSolver, TheAvx2KernelsGiveTheBaselineKernelsBits) {
+  // The factorization runs on kernels four lanes wide where the CPU has AVX2; every entry is
+  // the baseline kernels' expression, so the solutions must agree to the last bit, for every
+  // size (the remainders of four and of two lanes) and conditioning.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+#else
+  GTEST_SKIP() << "the AVX2 kernels exist on x86-64 only";
+#endif
+  QpOptions baseline_options;
+  baseline_options.avx2_kernels = false;
+  DenseQpSolver wide(48, 8), baseline(48, 8, baseline_options);
+  int compared = 0;
+  for (int i = 0; i < 300; ++i) {
+    RandomStream rng(kSeed, "qp/avx2/" + std::to_string(i));
+    const int n = 1 + i % 48;
+    const QpProblem p = makeRandomSmallQp(rng, n, static_cast<int>(rng.next() % 9));
+    const QpStatus a = solveProblem(wide, p), b = solveProblem(baseline, p);
+    ASSERT_EQ(a, b) << "problem " << i << ": " << p.describe();
+    if (a != QpStatus::kOptimal) continue;
+    ++compared;
+    for (int j = 0; j < n; ++j) {
+      ASSERT_EQ(wide.x()(j), baseline.x()(j)) << "problem " << i << ", x(" << j << ")";
+      ASSERT_EQ(wide.y_bounds()(j), baseline.y_bounds()(j)) << "problem " << i;
+    }
+  }
+  EXPECT_GT(compared, 50);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Infeasibility, non-convexity, non-finite input, the iteration cap, dimensions.
 
