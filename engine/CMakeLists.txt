@@ -4,6 +4,7 @@ add_library(ft_engine
   measurement_log.cc
   ocp/qp_kkt.cc
   ocp/qp_solver.cc
+  ocp/dispatched_kernels.cc
   random.cc
   scenario_key.cc
   simulator.cc

@@ -18,15 +18,16 @@
 // nonzero columns only for dz_0 and du_0..du_{i-1}, so the stacked state rows J = [J_0; ...; J_N]
 // form a staircase; the loops use that: G_{i+1} column by column (rows of A_i that are unit rows
 // copied), J stored transposed, H's lower triangle gathered column by column over the nodes whose
-// rows reach it, then mirrored (or left for the caller to mirror as it copies H). A controller that embeds dz_0 (fixes it in the feedback phase)
-// needs H only for the inputs: condense(true) leaves H's dz_0 rows and columns zero, saving
-// about 40% of the rank update, and addInitialStateGradient() applies the dz_0 coupling in the
-// feedback as J_u' (J_z dz_0), a few hundred flops. All storage is allocated in the constructor;
-// condense() does not allocate.
+// rows reach it, then mirrored (or left for the caller to mirror as it copies H). A controller that
+// embeds dz_0 (fixes it in the feedback phase) needs H only for the inputs: condense(true) leaves
+// H's dz_0 rows and columns zero, saving about 40% of the rank update, and
+// addInitialStateGradient() applies the dz_0 coupling in the feedback as J_u' (J_z dz_0), a few
+// hundred flops. All storage is allocated in the constructor; condense() does not allocate.
 
 #include <Eigen/Core>
 
 #include "engine/ocp/dense_kernels.h"
+#include "engine/ocp/dispatched_kernels.h"
 
 #include <cstddef>
 #include <vector>
@@ -177,25 +178,8 @@ class Condensing {
     auto extent = [&](int row) { return uColumn(row / MaxRows); };  // nonzero columns of a row
     const int first_column = fixed_initial_state ? NZ : 0;
     for (int b = 0; b < first_column; ++b) H_.col(b).setZero();
-    for (int b = first_column; b < nw_; ++b) {
-      double* __restrict h = H + b * ldh;
-      for (int a = b; a < nw_; ++a) h[a] = 0.0;
-      // First node whose rows reach column b.
-      const int first = b < NZ ? 0 : (b - NZ) / NU + 1;
-      int r = MaxRows * first;
-      for (; r + 4 <= rows; r += 4) {
-        const double* __restrict c0 = Jt + r * ld;
-        const double* __restrict c1 = c0 + ld;
-        const double* __restrict c2 = c1 + ld;
-        const double* __restrict c3 = c2 + ld;
-        const double v0 = c0[b], v1 = c1[b], v2 = c2[b], v3 = c3[b];
-        kernels::addCombination4(h, c0, c1, c2, c3, v0, v1, v2, v3, b, extent(r + 3));
-      }
-      for (; r < rows; ++r) {
-        const double* c = Jt + r * ld;
-        kernels::addScaled(h, c, c[b], b, extent(r));
-      }
-    }
+    kernels::gatherStaircaseNormal(Jt, ld, rows, MaxRows, NZ, NU, first_column, nw_, H, ldh,
+                                   avx2_kernels_);
     {
       double* g = g_.data();
       for (int a = 0; a < nw_; ++a) g[a] = 0.0;
@@ -227,6 +211,10 @@ class Condensing {
     }
   }
 
+  /// Gather H on the four-lane kernels where the CPU has AVX2 (the default; the same bits as the
+  /// two-lane ones, dispatched_kernels.h) or, with false, on the two-lane kernels.
+  void setAvx2Kernels(bool on) { avx2_kernels_ = on; }
+
   const Eigen::MatrixXd& H() const { return H_; }
   const Eigen::VectorXd& g() const { return g_; }
   /// d z_i / d w (only the first uColumn(i) columns are nonzero).
@@ -245,8 +233,8 @@ class Condensing {
   // lanes change no rounding. (A native build may contract products and sums into FMAs
   // differently here than in .dot(); its results stay deterministic.) The six entries of a
   // column pair are loaded once for all dense rows.
-  static void propagatePairs(const Mzz& At, const int* dense, int nd, const double* G,
-                             double* Gn, int k) {
+  static void propagatePairs(const Mzz& At, const int* dense, int nd, const double* G, double* Gn,
+                             int k) {
     using Lane = kernels::Lane;
     int c = 0;
     for (; c + 2 <= k; c += 2) {
@@ -297,6 +285,7 @@ class Condensing {
   Eigen::VectorXd r_;   // stacked state-row residuals at dz = G w + e with w = 0
   Eigen::MatrixXd H_;
   Eigen::VectorXd g_;
+  bool avx2_kernels_ = true;
 };
 
 }  // namespace ft::ocp

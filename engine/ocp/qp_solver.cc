@@ -1,112 +1,14 @@
 #include "engine/ocp/qp_solver.h"
 
-#include "engine/ocp/dense_kernels.h"
+#include "engine/ocp/dispatched_kernels.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define FT_QP_AVX2_KERNELS 1
-#include <immintrin.h>
-#else
-#define FT_QP_AVX2_KERNELS 0
-#endif
-
 namespace ft::ocp {
 namespace {
-
-// The factorization with the baseline kernels (two lanes, the build's own instruction set).
-namespace baseline {
-namespace K = kernels;
-#include "engine/ocp/factorize_body.inc"
-}  // namespace baseline
-
-#if FT_QP_AVX2_KERNELS
-// The same factorization with kernels four lanes wide, compiled for AVX2 and called only where
-// the CPU has it. AVX2 without FMA: every product and every sum is rounded as in the baseline
-// kernels, in the same order (dense_kernels.h), so both give the same bits; a test checks it.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
-namespace avx2 {
-namespace K {
-
-inline void copy(double* y, const double* x, int lo, int hi) {
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) _mm256_storeu_pd(y + i, _mm256_loadu_pd(x + i));
-  for (; i < hi; ++i) y[i] = x[i];
-}
-
-inline void scale(double* y, double v, int lo, int hi) {
-  const __m256d a = _mm256_set1_pd(v);
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) _mm256_storeu_pd(y + i, _mm256_mul_pd(_mm256_loadu_pd(y + i), a));
-  for (; i < hi; ++i) y[i] *= v;
-}
-
-inline void subScaled(double* y, const double* c, double v, int lo, int hi) {
-  const __m256d a = _mm256_set1_pd(v);
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    _mm256_storeu_pd(
-        y + i, _mm256_sub_pd(_mm256_loadu_pd(y + i), _mm256_mul_pd(a, _mm256_loadu_pd(c + i))));
-  }
-  if (i + 2 <= hi) {
-    _mm_storeu_pd(y + i, _mm_sub_pd(_mm_loadu_pd(y + i),
-                                    _mm_mul_pd(_mm256_castpd256_pd128(a), _mm_loadu_pd(c + i))));
-    i += 2;
-  }
-  if (i < hi) y[i] -= v * c[i];
-}
-
-/// y[i] -= v0 c0[i] + v1 c1[i] + v2 c2[i] + v3 c3[i], the sum taken left to right as in
-/// kernels::subCombination4.
-inline void subCombination4(double* y, const double* c0, const double* c1, const double* c2,
-                            const double* c3, double v0, double v1, double v2, double v3, int lo,
-                            int hi) {
-  const __m256d a0 = _mm256_set1_pd(v0), a1 = _mm256_set1_pd(v1), a2 = _mm256_set1_pd(v2),
-                a3 = _mm256_set1_pd(v3);
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    __m256d t = _mm256_mul_pd(a0, _mm256_loadu_pd(c0 + i));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a1, _mm256_loadu_pd(c1 + i)));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a2, _mm256_loadu_pd(c2 + i)));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a3, _mm256_loadu_pd(c3 + i)));
-    _mm256_storeu_pd(y + i, _mm256_sub_pd(_mm256_loadu_pd(y + i), t));
-  }
-  if (i + 2 <= hi) {
-    __m128d t = _mm_mul_pd(_mm256_castpd256_pd128(a0), _mm_loadu_pd(c0 + i));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a1), _mm_loadu_pd(c1 + i)));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a2), _mm_loadu_pd(c2 + i)));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a3), _mm_loadu_pd(c3 + i)));
-    _mm_storeu_pd(y + i, _mm_sub_pd(_mm_loadu_pd(y + i), t));
-    i += 2;
-  }
-  if (i < hi) y[i] -= v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
-}
-
-}  // namespace K
-#include "engine/ocp/factorize_body.inc"
-}  // namespace avx2
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
-
-bool cpuHasAvx2() {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has;
-}
-#endif
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -243,20 +145,10 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   if (n_ != n) return stats_.status = QpStatus::kInvalidDimensions;
   if (!allFinite(H)) return stats_.status = QpStatus::kNonFinite;
 
-  // H = L L' (left-looking Cholesky) and J0 = L^{-T}: factorize_body.inc.
-  bool ok;
-#if FT_QP_AVX2_KERNELS
-  if (opts_.avx2_kernels && cpuHasAvx2()) {
-    ok = avx2::choleskyAndInverse(H.data(), H.outerStride(), n, opts_.positive_definite_tolerance,
-                                  L_.data(), L_.rows(), J0_.data(), J0_.rows(), J0t_.data(),
-                                  J0t_.rows());
-  } else
-#endif
-  {
-    ok = baseline::choleskyAndInverse(H.data(), H.outerStride(), n,
-                                      opts_.positive_definite_tolerance, L_.data(), L_.rows(),
-                                      J0_.data(), J0_.rows(), J0t_.data(), J0t_.rows());
-  }
+  // H = L L' (left-looking Cholesky) and J0 = L^{-T} (dispatched_kernels.h).
+  const bool ok = kernels::choleskyAndInverse(
+      H.data(), H.outerStride(), n, opts_.positive_definite_tolerance, L_.data(), L_.rows(),
+      J0_.data(), J0_.rows(), J0t_.data(), J0t_.rows(), opts_.avx2_kernels);
   if (!ok) return stats_.status = QpStatus::kNotConvex;
   j0_frobenius_ = J0_.topLeftCorner(n, n).norm();
   factorized_ = true;

@@ -68,6 +68,54 @@ TEST(Condensing, HessianAndGradientEqualThoseOfTheUncondensedLeastSquares) {
   }
 }
 
+TEST(Condensing, TheAvx2KernelsGatherTheBaselineKernelsBits) {
+  // H = J'J is gathered on kernels four lanes wide where the CPU has AVX2, with the two-lane
+  // kernels' expression for every entry: the two must agree to the last bit, with and without
+  // the fixed initial state, for horizons whose rows leave every remainder of four and of two.
+  if (!ocp::kernels::avx2Available()) GTEST_SKIP() << "no AVX2 kernels on this CPU or build";
+  RandomStream rng(37, "cond/avx2");
+  auto fill = [&](auto& m) {
+    for (int i = 0; i < m.rows(); ++i)
+      for (int j = 0; j < m.cols(); ++j) m(i, j) = rng.uniform(-1, 1);
+  };
+  for (int N : {1, 2, 3, 5, 8, 15, 16}) {
+    Cond wide(N), baseline(N);
+    baseline.setAvx2Kernels(false);
+    for (int i = 0; i < N; ++i) {
+      fill(wide.A(i));
+      fill(wide.B(i));
+      fill(wide.c(i));
+      fill(wide.Ru(i));
+      fill(wide.q0(i));
+    }
+    for (int i = 0; i <= N; ++i) {
+      fill(wide.Rz(i));
+      fill(wide.r0(i));
+    }
+    for (int i = 0; i < N; ++i) {
+      baseline.A(i) = wide.A(i);
+      baseline.B(i) = wide.B(i);
+      baseline.c(i) = wide.c(i);
+      baseline.Ru(i) = wide.Ru(i);
+      baseline.q0(i) = wide.q0(i);
+    }
+    for (int i = 0; i <= N; ++i) {
+      baseline.Rz(i) = wide.Rz(i);
+      baseline.r0(i) = wide.r0(i);
+    }
+    for (bool fixed : {false, true}) {
+      wide.condense(fixed);
+      baseline.condense(fixed);
+      for (int j = 0; j < wide.nw(); ++j) {
+        for (int i = 0; i < wide.nw(); ++i) {
+          ASSERT_EQ(wide.H()(i, j), baseline.H()(i, j))
+              << "N " << N << ", fixed " << fixed << ", H(" << i << ", " << j << ")";
+        }
+      }
+    }
+  }
+}
+
 // The structured paths: unit rows of A (integrators, constant parameters) carried over, state
 // rows that read a single state or none, and the fixed initial state, whose dz_0 coupling of the
 // gradient comes from addInitialStateGradient() instead of H's dz_0 columns.

@@ -1,5 +1,6 @@
 #include "engine/ocp/qp_solver.h"
 
+#include "engine/ocp/dispatched_kernels.h"
 #include "engine/ocp/qp_kkt.h"
 #include "engine/random.h"
 #include "tests/engine/qp_test_problems.h"
@@ -351,11 +352,7 @@ TEST(DenseQpSolver, TheAvx2KernelsGiveTheBaselineKernelsBits) {
   // The factorization runs on kernels four lanes wide where the CPU has AVX2; every entry is
   // the baseline kernels' expression, so the solutions must agree to the last bit, for every
   // size (the remainders of four and of two lanes) and conditioning.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
-#else
-  GTEST_SKIP() << "the AVX2 kernels exist on x86-64 only";
-#endif
+  if (!ocp::kernels::avx2Available()) GTEST_SKIP() << "no AVX2 kernels on this CPU or build";
   QpOptions baseline_options;
   baseline_options.avx2_kernels = false;
   DenseQpSolver wide(48, 8), baseline(48, 8, baseline_options);

@@ -1,13 +1,9 @@
-// The preparation phase's factorization, H = L L' and J0 = L^{-T} (with its transpose), as one
-// function body. qp_solver.cc includes this file twice: once with the baseline kernels of
-// dense_kernels.h and once, under the AVX2 target, with kernels four lanes wide. Every entry is
-// computed by the same expression in both, so the two give the same bits; the caller picks one
-// at run time by what the CPU has. Before each inclusion the includer defines the namespace
-// alias `K` for the kernels and opens the namespace the function lands in.
+// The bodies of the functions of dispatched_kernels.h. dispatched_kernels.cc includes this file
+// twice: once with the baseline kernels of dense_kernels.h and once, under the AVX2 target, with
+// kernels four lanes wide. Every entry is computed by the same expression in both, so the two give
+// the same bits. Before each inclusion the includer defines the namespace alias `K` for the
+// kernels and opens the namespace the functions land in.
 
-/// Left-looking Cholesky, then J0 = L^{-T} and J0t = J0' (column-major, leading dimensions ld,
-/// ldj, ldt). Returns false at the first pivot that is not positive to `tolerance` relative to
-/// its diagonal entry of H (nothing after that pivot is written).
 inline bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double tolerance,
                                double* L, std::ptrdiff_t ld, double* J0, std::ptrdiff_t ldj,
                                double* J0t, std::ptrdiff_t ldt) {
@@ -63,4 +59,29 @@ inline bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, doubl
     for (int i = 0; i <= k; ++i) t[i * ldt] = y[i];
   }
   return true;
+}
+
+inline void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int rows_per_node,
+                                  int nz, int nu, int first_column, int nw, double* H,
+                                  std::ptrdiff_t ldh) {
+  // Row r of J (column r of Jt) is nonzero in its first nz + nu (r / rows_per_node) entries.
+  auto extent = [&](int r) { return nz + nu * (r / rows_per_node); };
+  for (int b = first_column; b < nw; ++b) {
+    double* __restrict h = H + b * ldh;
+    for (int a = b; a < nw; ++a) h[a] = 0.0;
+    // First node whose rows reach column b.
+    const int first = b < nz ? 0 : (b - nz) / nu + 1;
+    int r = rows_per_node * first;
+    for (; r + 4 <= rows; r += 4) {
+      const double* __restrict c0 = Jt + r * ld;
+      const double* __restrict c1 = c0 + ld;
+      const double* __restrict c2 = c1 + ld;
+      const double* __restrict c3 = c2 + ld;
+      K::addCombination4(h, c0, c1, c2, c3, c0[b], c1[b], c2[b], c3[b], b, extent(r + 3));
+    }
+    for (; r < rows; ++r) {
+      const double* c = Jt + r * ld;
+      K::addScaled(h, c, c[b], b, extent(r));
+    }
+  }
 }

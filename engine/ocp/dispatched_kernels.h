@@ -1,0 +1,33 @@
+#pragma once
+// The two loops of the preparation phases that run longest over short contiguous columns, the
+// QP's factorization and the condensing's H = J'J, each compiled twice (dispatched_bodies.inc):
+// with the two-lane kernels of dense_kernels.h, and on x86-64 under the AVX2 target with kernels
+// four lanes wide, chosen at run time by what the CPU has. AVX2 without FMA rounds every product
+// and sum as the two-lane kernels do, in the same order, so both paths give the same bits
+// (docs/design.md, section 6). `avx2 = false` forces the two-lane path (for the tests that check
+// exactly that).
+
+#include <cstddef>
+
+namespace ft::ocp::kernels {
+
+/// True where the four-lane path is compiled in and the CPU has AVX2.
+bool avx2Available();
+
+/// Left-looking Cholesky H = L L' of the n x n lower triangle of H, then J0 = L^{-T} and its
+/// transpose J0t (column-major, leading dimensions ldh, ld, ldj, ldt; J0's lower and J0t's upper
+/// triangle are not written). Returns false at the first pivot that is not above `tolerance`
+/// times its diagonal entry of H, with nothing after that pivot written.
+bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double tolerance, double* L,
+                        std::ptrdiff_t ld, double* J0, std::ptrdiff_t ldj, double* J0t,
+                        std::ptrdiff_t ldt, bool avx2 = true);
+
+/// Columns [first_column, nw) of the lower triangle of H = J' J, where J has `rows` rows, stored
+/// transposed (Jt, column r is row r of J, leading dimension ld), and row r is zero past its first
+/// nz + nu (r / rows_per_node) entries (a staircase). Rows in groups of four, as elementwise
+/// updates over contiguous columns; H's columns left of first_column are not written.
+void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int rows_per_node, int nz,
+                           int nu, int first_column, int nw, double* H, std::ptrdiff_t ldh,
+                           bool avx2 = true);
+
+}  // namespace ft::ocp::kernels
