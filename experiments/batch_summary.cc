@@ -166,8 +166,10 @@ RunRecord readRunRecord(const BatchPlan& plan, const std::string& batch_dir, int
     r.status = RunStatus::kFailed;
     const Json j = readJsonFile(dir / "failure.json");
     const auto reason = j.is_object() ? j.find("reason") : j.end();
-    r.failure = reason != j.end() && reason->is_string() ? reason->get<std::string>()
-                                                         : "(failure.json gives no reason)";
+    // An empty reason says no more than a missing one (found by the failure_json fuzz target).
+    const bool given =
+        reason != j.end() && reason->is_string() && !reason->get_ref<const std::string&>().empty();
+    r.failure = given ? reason->get<std::string>() : "(failure.json gives no reason)";
   }
   return r;
 }

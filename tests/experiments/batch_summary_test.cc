@@ -5,7 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <string>
+
+#include <unistd.h>
 
 namespace ft {
 namespace {
@@ -87,6 +92,29 @@ TEST(BatchSummary, FailedRunsAndNullsAreLeftOutOfTheDistributions) {
   EXPECT_EQ(j["failed_runs"][0]["index"], 8);
   EXPECT_TRUE(j["alternatives"][1]["metrics"]["time_error_true_all_mean_m"]["mean"].is_null());
   EXPECT_EQ(j["paired"][0]["metrics"]["kappa_rmse"]["pairs"], 3);
+}
+
+TEST(BatchSummary, AFailedRunsEmptyOrMissingReasonReadsAsNoReasonGiven) {
+  // A failed run's reason comes from its failure.json; an empty string says no more than a
+  // missing key, and the batch must not report a failure without words.
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("ft_batch_summary_reason_" + std::to_string(::getpid()));
+  const BatchPlan plan(Scenario::defaults(), 1, {});
+  const fs::path run = batchRunDir(dir.string(), 0);
+  fs::create_directories(run);
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"index": 0, "status": "failed", "reason": ""})", "(failure.json gives no reason)"},
+      {R"({"index": 0, "status": "failed"})", "(failure.json gives no reason)"},
+      {R"({"index": 0, "status": "failed", "reason": 3})", "(failure.json gives no reason)"},
+      {R"({"index": 0, "status": "failed", "reason": "diverged"})", "diverged"}};
+  for (const auto& [text, expected] : cases) {
+    std::ofstream(run / "failure.json") << text;
+    const RunRecord r = readRunRecord(plan, dir.string(), 0);
+    EXPECT_EQ(r.status, RunStatus::kFailed) << text;
+    EXPECT_EQ(r.failure, expected) << text;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(BatchSummary, ABatchWithACrashedRunIsNotComplete) {
