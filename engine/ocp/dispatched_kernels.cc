@@ -45,86 +45,69 @@ inline void scale(double* y, double v, int lo, int hi) {
   for (; i < hi; ++i) y[i] *= v;
 }
 
-inline void subScaled(double* y, const double* c, double v, int lo, int hi) {
+/// y[i] -= v c[i] (subtract) or y[i] += v c[i] for i in [lo, hi).
+inline void updateScaled(bool subtract, double* y, const double* c, double v, int lo, int hi) {
   const __m256d a = _mm256_set1_pd(v);
   int i = lo;
   for (; i + 4 <= hi; i += 4) {
-    _mm256_storeu_pd(
-        y + i, _mm256_sub_pd(_mm256_loadu_pd(y + i), _mm256_mul_pd(a, _mm256_loadu_pd(c + i))));
+    const __m256d y4 = _mm256_loadu_pd(y + i), t = _mm256_mul_pd(a, _mm256_loadu_pd(c + i));
+    _mm256_storeu_pd(y + i, subtract ? _mm256_sub_pd(y4, t) : _mm256_add_pd(y4, t));
   }
   if (i + 2 <= hi) {
-    _mm_storeu_pd(y + i, _mm_sub_pd(_mm_loadu_pd(y + i),
-                                    _mm_mul_pd(_mm256_castpd256_pd128(a), _mm_loadu_pd(c + i))));
+    const __m128d y2 = _mm_loadu_pd(y + i),
+                  t = _mm_mul_pd(_mm256_castpd256_pd128(a), _mm_loadu_pd(c + i));
+    _mm_storeu_pd(y + i, subtract ? _mm_sub_pd(y2, t) : _mm_add_pd(y2, t));
     i += 2;
   }
-  if (i < hi) y[i] -= v * c[i];
+  if (i < hi) y[i] = subtract ? y[i] - v * c[i] : y[i] + v * c[i];
 }
 
-/// y[i] -= v0 c0[i] + v1 c1[i] + v2 c2[i] + v3 c3[i], the sum taken left to right as in
-/// kernels::subCombination4.
+/// y[i] -= (subtract) or += v0 c0[i] + v1 c1[i] + v2 c2[i] + v3 c3[i] for i in [lo, hi), the
+/// sum taken left to right as in kernels::subCombination4 and kernels::addCombination4.
+inline void updateCombination4(bool subtract, double* y, const double* c0, const double* c1,
+                               const double* c2, const double* c3, double v0, double v1, double v2,
+                               double v3, int lo, int hi) {
+  const __m256d a0 = _mm256_set1_pd(v0), a1 = _mm256_set1_pd(v1), a2 = _mm256_set1_pd(v2),
+                a3 = _mm256_set1_pd(v3);
+  int i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    __m256d t = _mm256_mul_pd(a0, _mm256_loadu_pd(c0 + i));
+    t = _mm256_add_pd(t, _mm256_mul_pd(a1, _mm256_loadu_pd(c1 + i)));
+    t = _mm256_add_pd(t, _mm256_mul_pd(a2, _mm256_loadu_pd(c2 + i)));
+    t = _mm256_add_pd(t, _mm256_mul_pd(a3, _mm256_loadu_pd(c3 + i)));
+    const __m256d y4 = _mm256_loadu_pd(y + i);
+    _mm256_storeu_pd(y + i, subtract ? _mm256_sub_pd(y4, t) : _mm256_add_pd(y4, t));
+  }
+  if (i + 2 <= hi) {
+    __m128d t = _mm_mul_pd(_mm256_castpd256_pd128(a0), _mm_loadu_pd(c0 + i));
+    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a1), _mm_loadu_pd(c1 + i)));
+    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a2), _mm_loadu_pd(c2 + i)));
+    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a3), _mm_loadu_pd(c3 + i)));
+    const __m128d y2 = _mm_loadu_pd(y + i);
+    _mm_storeu_pd(y + i, subtract ? _mm_sub_pd(y2, t) : _mm_add_pd(y2, t));
+    i += 2;
+  }
+  if (i < hi) {
+    const double t = v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
+    y[i] = subtract ? y[i] - t : y[i] + t;
+  }
+}
+
+inline void subScaled(double* y, const double* c, double v, int lo, int hi) {
+  updateScaled(true, y, c, v, lo, hi);
+}
+inline void addScaled(double* y, const double* c, double v, int lo, int hi) {
+  updateScaled(false, y, c, v, lo, hi);
+}
 inline void subCombination4(double* y, const double* c0, const double* c1, const double* c2,
                             const double* c3, double v0, double v1, double v2, double v3, int lo,
                             int hi) {
-  const __m256d a0 = _mm256_set1_pd(v0), a1 = _mm256_set1_pd(v1), a2 = _mm256_set1_pd(v2),
-                a3 = _mm256_set1_pd(v3);
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    __m256d t = _mm256_mul_pd(a0, _mm256_loadu_pd(c0 + i));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a1, _mm256_loadu_pd(c1 + i)));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a2, _mm256_loadu_pd(c2 + i)));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a3, _mm256_loadu_pd(c3 + i)));
-    _mm256_storeu_pd(y + i, _mm256_sub_pd(_mm256_loadu_pd(y + i), t));
-  }
-  if (i + 2 <= hi) {
-    __m128d t = _mm_mul_pd(_mm256_castpd256_pd128(a0), _mm_loadu_pd(c0 + i));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a1), _mm_loadu_pd(c1 + i)));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a2), _mm_loadu_pd(c2 + i)));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a3), _mm_loadu_pd(c3 + i)));
-    _mm_storeu_pd(y + i, _mm_sub_pd(_mm_loadu_pd(y + i), t));
-    i += 2;
-  }
-  if (i < hi) y[i] -= v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
+  updateCombination4(true, y, c0, c1, c2, c3, v0, v1, v2, v3, lo, hi);
 }
-
-inline void addScaled(double* y, const double* c, double v, int lo, int hi) {
-  const __m256d a = _mm256_set1_pd(v);
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    _mm256_storeu_pd(
-        y + i, _mm256_add_pd(_mm256_loadu_pd(y + i), _mm256_mul_pd(a, _mm256_loadu_pd(c + i))));
-  }
-  if (i + 2 <= hi) {
-    _mm_storeu_pd(y + i, _mm_add_pd(_mm_loadu_pd(y + i),
-                                    _mm_mul_pd(_mm256_castpd256_pd128(a), _mm_loadu_pd(c + i))));
-    i += 2;
-  }
-  if (i < hi) y[i] += v * c[i];
-}
-
-/// y[i] += v0 c0[i] + v1 c1[i] + v2 c2[i] + v3 c3[i], the sum taken left to right as in
-/// kernels::addCombination4.
 inline void addCombination4(double* y, const double* c0, const double* c1, const double* c2,
                             const double* c3, double v0, double v1, double v2, double v3, int lo,
                             int hi) {
-  const __m256d a0 = _mm256_set1_pd(v0), a1 = _mm256_set1_pd(v1), a2 = _mm256_set1_pd(v2),
-                a3 = _mm256_set1_pd(v3);
-  int i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    __m256d t = _mm256_mul_pd(a0, _mm256_loadu_pd(c0 + i));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a1, _mm256_loadu_pd(c1 + i)));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a2, _mm256_loadu_pd(c2 + i)));
-    t = _mm256_add_pd(t, _mm256_mul_pd(a3, _mm256_loadu_pd(c3 + i)));
-    _mm256_storeu_pd(y + i, _mm256_add_pd(_mm256_loadu_pd(y + i), t));
-  }
-  if (i + 2 <= hi) {
-    __m128d t = _mm_mul_pd(_mm256_castpd256_pd128(a0), _mm_loadu_pd(c0 + i));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a1), _mm_loadu_pd(c1 + i)));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a2), _mm_loadu_pd(c2 + i)));
-    t = _mm_add_pd(t, _mm_mul_pd(_mm256_castpd256_pd128(a3), _mm_loadu_pd(c3 + i)));
-    _mm_storeu_pd(y + i, _mm_add_pd(_mm_loadu_pd(y + i), t));
-    i += 2;
-  }
-  if (i < hi) y[i] += v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
+  updateCombination4(false, y, c0, c1, c2, c3, v0, v1, v2, v3, lo, hi);
 }
 
 }  // namespace K

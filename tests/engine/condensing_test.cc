@@ -79,8 +79,7 @@ TEST(Condensing, TheAvx2KernelsGatherTheBaselineKernelsBits) {
       for (int j = 0; j < m.cols(); ++j) m(i, j) = rng.uniform(-1, 1);
   };
   for (int N : {1, 2, 3, 5, 8, 15, 16}) {
-    Cond wide(N), baseline(N);
-    baseline.setAvx2Kernels(false);
+    Cond wide(N);
     for (int i = 0; i < N; ++i) {
       fill(wide.A(i));
       fill(wide.B(i));
@@ -92,17 +91,8 @@ TEST(Condensing, TheAvx2KernelsGatherTheBaselineKernelsBits) {
       fill(wide.Rz(i));
       fill(wide.r0(i));
     }
-    for (int i = 0; i < N; ++i) {
-      baseline.A(i) = wide.A(i);
-      baseline.B(i) = wide.B(i);
-      baseline.c(i) = wide.c(i);
-      baseline.Ru(i) = wide.Ru(i);
-      baseline.q0(i) = wide.q0(i);
-    }
-    for (int i = 0; i <= N; ++i) {
-      baseline.Rz(i) = wide.Rz(i);
-      baseline.r0(i) = wide.r0(i);
-    }
+    Cond baseline = wide;  // the same problem
+    baseline.setAvx2Kernels(false);
     for (bool fixed : {false, true}) {
       wide.condense(fixed);
       baseline.condense(fixed);
