@@ -234,9 +234,16 @@ std::vector<BudgetRow> budgetRows(const Scenario& base) {
   }
   b.add("actuator_lag", "the steering servo's lag, to the key's floor of 1 ms",
         {{"steering.lag_s", kMinimumSteeringLag}}, bullet);
+  // An ideal loop has no error to compensate, and the compensation's gain assumes the drive's
+  // lag: on a loop without lag its correction feeds back on itself each sample (gain 2 of the
+  // fieldtrack stack doubles and flips it until its bound), so the row takes both out.
   b.add("wheel_speed_loop",
-        "the wheel-speed loop's error: the driven axles at exactly the commanded speed",
-        {{"vehicle.ideal_speed_loop", "true"}}, bullet);
+        "the wheel-speed loop's error: the driven axles at exactly the commanded speed, with no "
+        "compensation of it",
+        {{"vehicle.ideal_speed_loop", "true"},
+         {"speed_loop.gain", "0"},
+         {"speed_loop.integral_gain_1ps", "0"}},
+        bullet);
   b.add("slip_variation", "the soil patches: one uniform soil", {{"terrain.patch_fraction", "0"}},
         !bullet.empty() ? bullet
         : base.getDouble("terrain.patch_fraction") == 0.0

@@ -61,11 +61,18 @@ LoopSupervisorOptions supervisorOptionsFrom(const ScenarioReader& sc) {
   o.stall_s = sc.getDouble("safety.stall_s");
   o.stall_distance_m = sc.getDouble("safety.stall_distance_m");
   o.stall_speed_mps = sc.getDouble("safety.stall_speed_mps");
+  // A sensor can be seen to freeze only while its readings carry noise: all sensors' noise on
+  // (sensors.noise), its own on (sensors.NAME.noise) and a sigma above zero. A noise-free
+  // reading may hold one value for seconds, e.g. the wheel speed at its bound.
   const bool noise = sc.getBool("sensors.noise");
-  o.gps_noisy = noise && sc.getDouble("sensors.gps.sigma_m") > 0.0;
-  o.delta_noisy = noise && sc.getDouble("sensors.steer_angle.sigma_rad") > 0.0;
-  o.u1_noisy = noise && sc.getDouble("sensors.wheel_speed.sigma_mps") > 0.0;
-  o.u2_noisy = noise && sc.getDouble("sensors.steer_rate.sigma_radps") > 0.0;
+  const auto noisy = [&](const std::string& name, const char* sigma_key) {
+    return noise && sc.getBool("sensors." + name + ".noise") &&
+           sc.getDouble("sensors." + name + "." + sigma_key) > 0.0;
+  };
+  o.gps_noisy = noisy("gps", "sigma_m");
+  o.delta_noisy = noisy("steer_angle", "sigma_rad");
+  o.u1_noisy = noisy("wheel_speed", "sigma_mps");
+  o.u2_noisy = noisy("steer_rate", "sigma_radps");
   return o;
 }
 

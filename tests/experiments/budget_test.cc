@@ -74,6 +74,29 @@ TEST(Budget, RowsApplyToTheScenarioAtHand) {
   EXPECT_FALSE(rowNamed(t, "all").applicable) << "no source left to remove";
 }
 
+// The ideal wheel-speed loop takes the loop's compensation out with the loop's error: on the
+// paper's stack, which has none, it sets the ideal loop alone; on the fieldtrack stack (gain 2)
+// it sets the gain to 0 as well, and so does the floor.
+TEST(Budget, AnIdealWheelSpeedLoopRowTakesTheCompensationOut) {
+  const auto settingsOf = [](const BudgetRow& r) {
+    return std::map<std::string, std::string>(r.settings.begin(), r.settings.end());
+  };
+  const BudgetRow paper = rowNamed(budgetRows(Scenario::fromPreset("paper")), "wheel_speed_loop");
+  EXPECT_EQ(settingsOf(paper),
+            (std::map<std::string, std::string>{{"vehicle.ideal_speed_loop", "true"}}));
+
+  Scenario stack = Scenario::fromPreset("paper");
+  stack.set("stack=fieldtrack");
+  ASSERT_GT(stack.getDouble("speed_loop.gain"), 0.0);
+  const std::vector<BudgetRow> rows = budgetRows(stack);
+  for (const char* name : {"wheel_speed_loop", "all"}) {
+    const auto s = settingsOf(rowNamed(rows, name));
+    EXPECT_EQ(s.count("vehicle.ideal_speed_loop"), 1u) << name;
+    ASSERT_EQ(s.count("speed_loop.gain"), 1u) << name;
+    EXPECT_EQ(std::stod(s.at("speed_loop.gain")), 0.0) << name;
+  }
+}
+
 nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readFile(p)); }
 
 std::vector<std::string> split(const std::string& line) {

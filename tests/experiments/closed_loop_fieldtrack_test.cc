@@ -90,6 +90,35 @@ std::vector<double> stripEstimateErrors(const RunResult& r) {
   return means;
 }
 
+// The error budget's floor on stack=fieldtrack: every error source removed, the wheel-speed
+// loop ideal and the sensors without noise. The wheel speed then sits exactly at its 2 m/s bound
+// while the tractor catches up with the reference in the first seconds; a noise-free sensor
+// holding one value is not a frozen one, so the run goes on to its end (the supervisor watched the
+// wheel-speed sensor and safe-stopped at 3.6 s while `sensors.wheel_speed.noise=false` left its
+// noise off).
+TEST(ClosedLoopFieldtrackTest, ASensorWithItsOwnNoiseOffIsNotTakenForFrozen) {
+  const Scenario sc =
+      scenario("fieldtrack", 1,
+               {{"duration_s", "20"},
+                {"terrain.bump_rms_m", "0"},
+                {"sensors.gps.noise", "false"},
+                {"sensors.steer_angle.noise", "false"},
+                {"sensors.wheel_speed.noise", "false"},
+                {"sensors.steer_rate.noise", "false"},
+                {"vehicle.ideal_speed_loop", "true"},
+                {"estimator", "truth"}});
+  const LoopSupervisorOptions o = supervisorOptionsFrom(sc);
+  EXPECT_FALSE(o.gps_noisy);
+  EXPECT_FALSE(o.delta_noisy);
+  EXPECT_FALSE(o.u1_noisy);
+  EXPECT_FALSE(o.u2_noisy);
+  const RunResult r = runScenario(sc);
+  EXPECT_TRUE(r.health.safe_stops.empty()) << r.health.verdict;
+  // With the defaults every sensor is noisy and watched.
+  const LoopSupervisorOptions d = supervisorOptionsFrom(scenario("fieldtrack", 1));
+  EXPECT_TRUE(d.gps_noisy && d.delta_noisy && d.u1_noisy && d.u2_noisy);
+}
+
 // The paper field: the fieldtrack stack (terrain compensation, the gyro's heading, the
 // wheel-speed loop compensation, its tuned NMPC weights, the implement lifted in the turns) is
 // better on the strips than the paper's on at least 7 of 8 seeds (8 of 8 measured), and its median
