@@ -5,9 +5,9 @@
 // (safety.*); a limit of 0 switches its check off.
 //
 //   gps_lost       no valid fix for gps_lost_s
-//   sensor_frozen  a sensor with noise (sigma > 0, noise on) gave no new finite reading for
-//                  frozen_s: its reading stayed bit-identical or non-finite (a GPS fix only while
-//                  valid)
+//   sensor_frozen  a sensor with noise (sigma > 0, its own noise and all noise on) gave no new
+//                  finite reading for frozen_s: its reading stayed bit-identical or non-finite (a
+//                  GPS fix only while valid)
 //   sensor_stale   a sensor's time stamp is older than stale_s
 //   divergence     |estimated position - reference(t)| > divergence_m, once armed: the error has
 //                  been below the limit or the scoring window has begun (a large start offset
@@ -38,7 +38,8 @@ struct LoopSupervisorOptions {
   double stall_s = 10.0;          ///< [s], 0 = off
   double stall_distance_m = 0.3;  ///< [m]
   double stall_speed_mps = 0.3;   ///< [m/s]
-  /// Which sensors are noisy (sigma > 0 with noise on): only those can be seen to freeze.
+  /// Which sensors are noisy (sigma > 0, their own noise and all noise on): only those can be seen
+  /// to freeze.
   bool gps_noisy = true, delta_noisy = true, u1_noisy = true, u2_noisy = true;
 };
 
