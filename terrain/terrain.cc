@@ -4,7 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/ocp/dispatched_kernels.h"
 #include "engine/random.h"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define FT_TERRAIN_AVX2 1
+#include <immintrin.h>
+#else
+#define FT_TERRAIN_AVX2 0
+#endif
 
 namespace ft {
 namespace {
@@ -16,7 +24,69 @@ void require(bool ok, const char* option, const std::string& expected, double fo
   }
 }
 
+/// rows[r][i] += a[i] c[r] + b[i] s[r] for the rows of a block, r < nr, i < n: the baseline,
+/// two lanes where the compiler vectorizes it.
+void addWavesBaseline(double* const* rows, int nr, const double* a, const double* b,
+                      const double* c, const double* s, int n) {
+  if (nr == 4) {
+    double *r0 = rows[0], *r1 = rows[1], *r2 = rows[2], *r3 = rows[3];
+    const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
+    const double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
+    for (int i = 0; i < n; ++i) {
+      const double ai = a[i], bi = b[i];
+      r0[i] += ai * c0 + bi * s0;
+      r1[i] += ai * c1 + bi * s1;
+      r2[i] += ai * c2 + bi * s2;
+      r3[i] += ai * c3 + bi * s3;
+    }
+    return;
+  }
+  for (int r = 0; r < nr; ++r) {
+    double* row = rows[r];
+    const double cr = c[r], sr = s[r];
+    for (int i = 0; i < n; ++i) row[i] += a[i] * cr + b[i] * sr;
+  }
+}
+
+#if FT_TERRAIN_AVX2
+// AVX2 without FMA: each product and sum rounded as in the baseline, in the same order, so both
+// give the same bits.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+void addWavesAvx2(double* const* rows, int nr, const double* a, const double* b, const double* c,
+                  const double* s, int n) {
+  for (int r = 0; r < nr; ++r) {
+    double* row = rows[r];
+    const __m256d c4 = _mm256_set1_pd(c[r]), s4 = _mm256_set1_pd(s[r]);
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+      const __m256d t = _mm256_add_pd(_mm256_mul_pd(_mm256_loadu_pd(a + i), c4),
+                                      _mm256_mul_pd(_mm256_loadu_pd(b + i), s4));
+      _mm256_storeu_pd(row + i, _mm256_add_pd(_mm256_loadu_pd(row + i), t));
+    }
+    for (; i < n; ++i) row[i] += a[i] * c[r] + b[i] * s[r];
+  }
+}
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+#endif
+
 }  // namespace
+
+bool terrainAvx2Available() {
+#if FT_TERRAIN_AVX2
+  return ocp::kernels::avx2Available();
+#else
+  return false;
+#endif
+}
 
 void validate(const TerrainOptions& o) {
   require(o.size_x_m > 0.0, "size_x_m", "> 0", o.size_x_m);
@@ -69,37 +139,74 @@ Terrain::Terrain(const TerrainOptions& options) : options_(options) {
   generateSoil();
 }
 
+std::vector<BumpWave> bumpWaves(const TerrainOptions& o) {
+  RandomStream rng(o.seed, "terrain.bumps");
+  std::vector<BumpWave> waves(static_cast<std::size_t>(std::max(0, o.bump_components)));
+  const double log_min = std::log(o.wavelength_min_m), log_max = std::log(o.wavelength_max_m);
+  for (BumpWave& w : waves) {
+    const double lambda = std::exp(log_min + (log_max - log_min) * rng.uniform());
+    const double dir = 2.0 * M_PI * rng.uniform();
+    w.phase = 2.0 * M_PI * rng.uniform();
+    w.amp = std::pow(lambda, 0.5 * (o.waviness - 1.0));
+    w.kx = 2.0 * M_PI / lambda * std::cos(dir);
+    w.ky = 2.0 * M_PI / lambda * std::sin(dir);
+  }
+  return waves;
+}
+
 void Terrain::generateHeights() {
   const TerrainOptions& o = options_;
   const std::size_t n = static_cast<std::size_t>(cols_) * rows_;
-  std::vector<double> bump(n, 0.0);
+  std::vector<double, HugePageAllocator<double>> bump(n, 0.0);
   if (o.bump_rms_m > 0.0) {
-    RandomStream rng(o.seed, "terrain.bumps");
-    std::vector<double> sx(cols_), cx(cols_), sy(rows_), cy(rows_);
-    const double log_min = std::log(o.wavelength_min_m), log_max = std::log(o.wavelength_max_m);
-    for (int k = 0; k < o.bump_components; ++k) {
-      const double lambda = std::exp(log_min + (log_max - log_min) * rng.uniform());
-      const double dir = 2.0 * M_PI * rng.uniform();
-      const double phase = 2.0 * M_PI * rng.uniform();
-      const double amp = std::pow(lambda, 0.5 * (o.waviness - 1.0));
-      const double kx = 2.0 * M_PI / lambda * std::cos(dir);
-      const double ky = 2.0 * M_PI / lambda * std::sin(dir);
-      // sin(kx x + ky y + phase) = sin(kx x + phase) cos(ky y) + cos(kx x + phase) sin(ky y):
-      // separable, so the sum costs two multiply-adds per grid point and component.
+    const std::vector<BumpWave> waves = bumpWaves(o);
+    const int K = static_cast<int>(waves.size());
+    // Per wave k, along the columns: amp sin(kx x + phase) and amp cos(kx x + phase).
+    std::vector<double, HugePageAllocator<double>> sx(static_cast<std::size_t>(K) * cols_),
+        cx(sx.size());
+    for (int k = 0; k < K; ++k) {
+      const BumpWave& w = waves[k];
+      double* sxk = sx.data() + static_cast<std::size_t>(k) * cols_;
+      double* cxk = cx.data() + static_cast<std::size_t>(k) * cols_;
       for (int i = 0; i < cols_; ++i) {
-        const double a = kx * (i * o.cell_m) + phase;
-        sx[i] = amp * std::sin(a);
-        cx[i] = amp * std::cos(a);
+        const double a = w.kx * (i * o.cell_m) + w.phase;
+        sxk[i] = w.amp * std::sin(a);
+        cxk[i] = w.amp * std::cos(a);
       }
-      for (int j = 0; j < rows_; ++j) {
-        const double a = ky * (j * o.cell_m);
-        sy[j] = std::sin(a);
-        cy[j] = std::cos(a);
+    }
+    // sin(kx x + ky y + phase) = sin(kx x + phase) cos(ky y) + cos(kx x + phase) sin(ky y):
+    // separable, two multiply-adds per grid point and component. Each point sums its components
+    // in the order k = 0, 1, ..., starting from 0; the rows go in blocks of kBlock, all components
+    // for one block before the next, so that the block stays in the first-level cache while the
+    // columns' tables stream through it once per block instead of the whole grid once per
+    // component.
+    constexpr int kBlock = 4;
+    const bool avx2 = options_.avx2_kernels && terrainAvx2Available();
+    std::vector<double> cy(static_cast<std::size_t>(K) * kBlock), sy(cy.size());
+    for (int j0 = 0; j0 < rows_; j0 += kBlock) {
+      const int nr = std::min(kBlock, rows_ - j0);
+      for (int k = 0; k < K; ++k) {
+        for (int r = 0; r < nr; ++r) {
+          const double a = waves[k].ky * ((j0 + r) * o.cell_m);
+          sy[static_cast<std::size_t>(k) * kBlock + r] = std::sin(a);
+          cy[static_cast<std::size_t>(k) * kBlock + r] = std::cos(a);
+        }
       }
-      for (int j = 0; j < rows_; ++j) {
-        double* row = bump.data() + static_cast<std::size_t>(j) * cols_;
-        const double c = cy[j], s = sy[j];
-        for (int i = 0; i < cols_; ++i) row[i] += sx[i] * c + cx[i] * s;
+      double* block = bump.data() + static_cast<std::size_t>(j0) * cols_;
+      double* rows[kBlock];
+      for (int r = 0; r < nr; ++r) rows[r] = block + static_cast<std::size_t>(r) * cols_;
+      for (int k = 0; k < K; ++k) {
+        const double* sxk = sx.data() + static_cast<std::size_t>(k) * cols_;
+        const double* cxk = cx.data() + static_cast<std::size_t>(k) * cols_;
+        const double* cyk = cy.data() + static_cast<std::size_t>(k) * kBlock;
+        const double* syk = sy.data() + static_cast<std::size_t>(k) * kBlock;
+        if (avx2) {
+#if FT_TERRAIN_AVX2
+          addWavesAvx2(rows, nr, sxk, cxk, cyk, syk, cols_);
+#endif
+        } else {
+          addWavesBaseline(rows, nr, sxk, cxk, cyk, syk, cols_);
+        }
       }
     }
     double mean = 0.0;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/huge_pages.h"
 #include "terrain/soil.h"
 
 namespace ft {
@@ -46,7 +47,27 @@ struct TerrainOptions {
   double patch_radius_max_m = 5.0;
   double soil_cell_m = 0.5;              ///< resolution of the soil map [m]
   SoilTable soils = defaultSoilTable();  ///< parameters per soil type
+  /// Sum the bumps' waves with four-lane AVX2 kernels where the CPU has them; the same bits as
+  /// the two-lane path (false forces it, for the test that checks exactly that).
+  bool avx2_kernels = true;
 };
+
+/// True where the terrain's four-lane kernels are compiled in and the CPU has AVX2.
+bool terrainAvx2Available();
+
+/// One plane wave of the bumps before their scaling to bump_rms_m: amp sin(kx x + ky y + phase),
+/// x and y from the grid's first point [m].
+struct BumpWave {
+  double amp = 0.0;    ///< [-], scaled with all the others later
+  double kx = 0.0;     ///< [rad/m]
+  double ky = 0.0;     ///< [rad/m]
+  double phase = 0.0;  ///< [rad]
+};
+/// The bump_components waves of a terrain, drawn from its seed in order.
+std::vector<BumpWave> bumpWaves(const TerrainOptions& options);
+
+/// The height grid, row-major, in huge pages where the system has them (engine/huge_pages.h).
+using HeightGrid = std::vector<float, HugePageAllocator<float>>;
 
 /// Result of one query at a point.
 struct TerrainSample {
@@ -121,7 +142,7 @@ class Terrain {
   double x0_m() const { return x0_m_; }  ///< W x of grid column 0 [m]
   double y0_m() const { return y0_m_; }  ///< W y of grid row 0 [m]
   /// Raw heights, row-major (row = y index), for the Bullet shape and the renderer.
-  const std::vector<float>& heights() const { return heights_; }
+  const HeightGrid& heights() const { return heights_; }
   double minHeight() const { return min_h_; }
   double maxHeight() const { return max_h_; }
   /// Bullet origin in W (the field's centre, z = 0).
@@ -141,7 +162,7 @@ class Terrain {
   int cols_ = 0, rows_ = 0;
   double x0_m_ = 0.0, y0_m_ = 0.0, inv_cell_ = 10.0;
   double max_fx_ = 0.0, max_fy_ = 0.0;  // largest fractional index with a cell to its right
-  std::vector<float> heights_;
+  HeightGrid heights_;
   double min_h_ = 0.0, max_h_ = 0.0;
   int soil_cols_ = 0, soil_rows_ = 0;
   std::vector<std::uint8_t> soil_;

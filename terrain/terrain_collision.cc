@@ -56,7 +56,7 @@ TerrainCollision::TerrainCollision(const Terrain& terrain, const TerrainCollisio
   rows_ = (terrain.rows() - 1) / s + 1;
   spacing_m_ = terrain.options().cell_m * s;
   heights_.resize(static_cast<std::size_t>(cols_) * rows_);
-  const std::vector<float>& fine = terrain.heights();
+  const HeightGrid& fine = terrain.heights();
   float lo = 1e30f, hi = -1e30f;
   for (int j = 0; j < rows_; ++j) {
     for (int i = 0; i < cols_; ++i) {

@@ -22,7 +22,14 @@ BulletChassis::BulletChassis(const Terrain& terrain, const TerrainCollisionOptio
     p_B_corner_[k] = Eigen::Vector3d(x, y, box.z_lo_m);
     p_B_corner_[k + 4] = Eigen::Vector3d(x, y, box.z_hi_m);
   }
-  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  // The world holds two objects, the chassis and the ground, so at most one contact manifold and
+  // one collision algorithm exist at a time. Bullet's default pools (4096 of each, some 4 MB)
+  // are cleared when the world is made, which costs a run several milliseconds of memset and page
+  // faults; past a pool's size Bullet falls back to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 16;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 16;
+  config_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher_ = std::make_unique<ChassisGroundDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();

@@ -1,5 +1,6 @@
 # Tests of engine/.
 ft_add_test(random_test SOURCES random_test.cc LIBS ft_engine)
+ft_add_test(huge_pages_test SOURCES huge_pages_test.cc LIBS ft_engine)
 ft_add_test(angles_test SOURCES angles_test.cc LIBS ft_engine)
 ft_add_test(file_io_test SOURCES file_io_test.cc LIBS ft_engine Threads::Threads)
 ft_add_test(csv_reader_test SOURCES csv_reader_test.cc LIBS ft_engine)

@@ -154,7 +154,7 @@ TEST(TerrainCollisionTest, MaxHeightOverBoundsTheShapeFromAboveAndStaysTight) {
   o.stride = 4;
   const TerrainCollision ground(terrain, o);
   const double sp = ground.spacing_m();
-  const std::vector<float>& fine = terrain.heights();
+  const HeightGrid& fine = terrain.heights();
   // Maximum over the grid vertices within the rectangle grown by `grow` [m].
   auto brute = [&](double x_lo, double y_lo, double x_hi, double y_hi, double grow) {
     double m = -std::numeric_limits<double>::infinity();

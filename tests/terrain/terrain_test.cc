@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace ft {
@@ -134,6 +135,63 @@ TEST(TerrainTest, BadOptionIsNamed) {
 }
 
 // Generation of the default 60 x 80 m field at 0.1 m must not matter in a batch.
+/// The grid summed wave by wave over the whole grid, the most direct order of the sum: each
+/// point adds its waves' terms one after the other from 0, then the bumps are centred and scaled
+/// to their RMS.
+std::vector<float> heightsWaveByWave(const TerrainOptions& o, int cols, int rows, double x0,
+                                     double y0) {
+  const std::size_t n = static_cast<std::size_t>(cols) * rows;
+  std::vector<double> bump(n, 0.0);
+  for (const BumpWave& w : bumpWaves(o)) {
+    for (int j = 0; j < rows; ++j) {
+      const double cy = std::cos(w.ky * (j * o.cell_m)), sy = std::sin(w.ky * (j * o.cell_m));
+      for (int i = 0; i < cols; ++i) {
+        const double a = w.kx * (i * o.cell_m) + w.phase;
+        bump[static_cast<std::size_t>(j) * cols + i] +=
+            (w.amp * std::sin(a)) * cy + (w.amp * std::cos(a)) * sy;
+      }
+    }
+  }
+  double mean = 0.0, var = 0.0;
+  for (double v : bump) mean += v;
+  mean /= static_cast<double>(n);
+  for (double& v : bump) {
+    v -= mean;
+    var += v * v;
+  }
+  const double scale = o.bump_rms_m / std::sqrt(var / static_cast<double>(n));
+  std::vector<float> h(n);
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < cols; ++i) {
+      const std::size_t idx = static_cast<std::size_t>(j) * cols + i;
+      h[idx] = static_cast<float>(o.slope * (x0 + i * o.cell_m - o.centre_x_m) +
+                                  o.side_slope * (y0 + j * o.cell_m - o.centre_y_m) +
+                                  bump[idx] * scale);
+    }
+  }
+  return h;
+}
+
+// The generator sums the waves in blocks of rows, on two or four lanes; every point keeps the
+// order of its sum, so the grid has the bits of the direct sum, on both paths and with a last
+// block of fewer rows (163 rows).
+TEST(TerrainTest, TheBlockedWaveSumGivesTheBitsOfTheWaveByWaveSum) {
+  TerrainOptions o = smallField();
+  o.size_y_m = 16.2;
+  o.slope = 0.05;
+  o.side_slope = -0.02;
+  for (const bool avx2 : {true, false}) {
+    o.avx2_kernels = avx2;
+    const Terrain t(o);
+    ASSERT_EQ(t.rows() % 4, 3);
+    const std::vector<float> ref = heightsWaveByWave(o, t.cols(), t.rows(), t.x0_m(), t.y0_m());
+    ASSERT_EQ(t.heights().size(), ref.size());
+    EXPECT_EQ(std::memcmp(t.heights().data(), ref.data(), ref.size() * sizeof(float)), 0)
+        << (avx2 ? "AVX2 kernels" : "baseline kernels");
+  }
+  if (!terrainAvx2Available()) GTEST_SKIP() << "no AVX2 on this CPU: only the baseline ran";
+}
+
 TEST(TerrainTest, DefaultFieldGeneratesQuickly) {
   const auto t0 = std::chrono::steady_clock::now();
   const Terrain t{TerrainOptions{}};
