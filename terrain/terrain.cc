@@ -4,15 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/avx2_target.h"
 #include "engine/ocp/dispatched_kernels.h"
 #include "engine/random.h"
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define FT_TERRAIN_AVX2 1
-#include <immintrin.h>
-#else
-#define FT_TERRAIN_AVX2 0
-#endif
 
 namespace ft {
 namespace {
@@ -48,15 +42,10 @@ void addWavesBaseline(double* const* rows, int nr, const double* a, const double
   }
 }
 
-#if FT_TERRAIN_AVX2
+#if FT_AVX2_KERNELS
 // AVX2 without FMA: each product and sum rounded as in the baseline, in the same order, so both
 // give the same bits.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+FT_BEGIN_AVX2_TARGET
 void addWavesAvx2(double* const* rows, int nr, const double* a, const double* b, const double* c,
                   const double* s, int n) {
   for (int r = 0; r < nr; ++r) {
@@ -71,17 +60,13 @@ void addWavesAvx2(double* const* rows, int nr, const double* a, const double* b,
     for (; i < n; ++i) row[i] += a[i] * c[r] + b[i] * s[r];
   }
 }
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+FT_END_AVX2_TARGET
 #endif
 
 }  // namespace
 
 bool terrainAvx2Available() {
-#if FT_TERRAIN_AVX2
+#if FT_AVX2_KERNELS
   return ocp::kernels::avx2Available();
 #else
   return false;
@@ -201,7 +186,7 @@ void Terrain::generateHeights() {
         const double* cyk = cy.data() + static_cast<std::size_t>(k) * kBlock;
         const double* syk = sy.data() + static_cast<std::size_t>(k) * kBlock;
         if (avx2) {
-#if FT_TERRAIN_AVX2
+#if FT_AVX2_KERNELS
           addWavesAvx2(rows, nr, sxk, cxk, cyk, syk, cols_);
 #endif
         } else {

@@ -4,12 +4,7 @@
 
 #include "engine/ocp/dense_kernels.h"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define FT_AVX2_KERNELS 1
-#include <immintrin.h>
-#else
-#define FT_AVX2_KERNELS 0
-#endif
+#include "engine/avx2_target.h"
 
 namespace ft::ocp::kernels {
 namespace {
@@ -23,12 +18,7 @@ namespace K = ::ft::ocp::kernels;
 // AVX2 without FMA: every product and every sum is rounded as in the two-lane kernels, in the
 // same order, so both paths give the same bits; the remainders of four lanes take two lanes,
 // then one, with the same expressions.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+FT_BEGIN_AVX2_TARGET
 namespace avx2 {
 namespace K {
 
@@ -113,11 +103,7 @@ inline void addCombination4(double* y, const double* c0, const double* c1, const
 }  // namespace K
 #include "engine/ocp/dispatched_bodies.inc"
 }  // namespace avx2
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+FT_END_AVX2_TARGET
 #endif
 
 }  // namespace
