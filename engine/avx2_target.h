@@ -2,8 +2,10 @@
 // Code compiled for AVX2 beside the portable build's, chosen at run time (the kernels in
 // engine/ocp/dispatched_kernels.cc and terrain/terrain.cc): FT_AVX2_KERNELS says whether this
 // compiler and target can have it; the functions between FT_BEGIN_AVX2_TARGET and
-// FT_END_AVX2_TARGET are compiled for AVX2 without FMA, so that every product and sum rounds as
-// the portable code's do. Call them only where ft::ocp::kernels::avx2Available() is true.
+// FT_END_AVX2_TARGET are compiled for AVX2, which has no FMA, so that in the portable build every
+// product and sum rounds as the two-lane code's do. (The native build, -march=native, may fuse
+// products and sums on either path; its bits are its own.) Call them only where
+// ft::ocp::kernels::avx2Available() is true.
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define FT_AVX2_KERNELS 1

@@ -2,8 +2,8 @@
 // An allocator for large buffers that a run fills once, such as the terrain's height grid: from a
 // megabyte up it asks the kernel for transparent huge pages (madvise), so that first touching the
 // buffer faults in 2 MB pages instead of 4 kB ones. On the 2-core virtual machine this project is
-// measured on, a page fault costs about 4 us of system time, and the terrain of one run touches
-// about 2000 small pages. Smaller buffers, and systems without madvise, get ordinary memory. The
+// measured on, a page fault costs about 4 us of system time, and the terrain's two large buffers
+// (its sums before scaling and its height grid) are about 1400 small pages. Smaller buffers, and systems without madvise, get ordinary memory. The
 // contents are as with std::allocator: only where the memory comes from differs.
 
 #include <cstddef>
@@ -28,8 +28,10 @@ struct HugePageAllocator {
 
   T* allocate(std::size_t n) {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    static_assert(alignof(T) <= alignof(std::max_align_t), "over-aligned types are not supported");
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kThreshold) return static_cast<T*>(::operator new(bytes));
+    if (bytes > static_cast<std::size_t>(-1) - kHugePage) throw std::bad_alloc();
     const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     void* p = std::aligned_alloc(kHugePage, rounded);
     if (p == nullptr) throw std::bad_alloc();

@@ -243,7 +243,10 @@ std::vector<BudgetRow> budgetRows(const Scenario& base) {
         {{"vehicle.ideal_speed_loop", "true"},
          {"speed_loop.gain", "0"},
          {"speed_loop.integral_gain_1ps", "0"}},
-        bullet);
+        !bullet.empty() ? bullet
+        : base.getBool("vehicle.ideal_speed_loop")
+            ? "vehicle.ideal_speed_loop is true: the loop is ideal"
+            : "");
   b.add("slip_variation", "the soil patches: one uniform soil", {{"terrain.patch_fraction", "0"}},
         !bullet.empty() ? bullet
         : base.getDouble("terrain.patch_fraction") == 0.0

@@ -22,10 +22,11 @@ BulletChassis::BulletChassis(const Terrain& terrain, const TerrainCollisionOptio
     p_B_corner_[k] = Eigen::Vector3d(x, y, box.z_lo_m);
     p_B_corner_[k + 4] = Eigen::Vector3d(x, y, box.z_hi_m);
   }
-  // The world holds two objects, the chassis and the ground, so at most one contact manifold and
-  // one collision algorithm exist at a time. Bullet's default pools (4096 of each, some 4 MB)
-  // are cleared when the world is made, which costs a run several milliseconds of memset and page
-  // faults; past a pool's size Bullet falls back to the heap.
+  // The world holds two objects, the chassis and the ground: a few contact manifolds and
+  // collision algorithms at a time (the pair's, a height-field triangle's, the warm-up's), not
+  // the thousands of Bullet's default pools (4096 of each, some 4 MB, every page of which a new
+  // world touches to link its free list). Past a pool's size Bullet falls back to the heap, which
+  // loop_allocation_test would catch inside the loop.
   btDefaultCollisionConstructionInfo pools;
   pools.m_defaultMaxPersistentManifoldPoolSize = 16;
   pools.m_defaultMaxCollisionAlgorithmPoolSize = 16;

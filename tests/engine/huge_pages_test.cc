@@ -1,6 +1,7 @@
 // engine/huge_pages.h: a buffer from a megabyte up starts on a 2 MB boundary (so that the kernel
-// can back it with huge pages), a smaller one comes from operator new, and both hold what is
-// written to them, through growth and copies as any std::vector.
+// can back it with huge pages), and buffers above and below that size hold what is written to
+// them through growth, copies and shrinking, as any std::vector's (under ASan, a buffer freed
+// by the wrong function of the two fails here).
 #include "engine/huge_pages.h"
 
 #include <gtest/gtest.h>
@@ -28,7 +29,7 @@ TEST(HugePageAllocator, BuffersOfEverySizeHoldTheirValuesThroughGrowthAndCopies)
   v.resize(10);
   v.shrink_to_fit();  // back below the threshold
   EXPECT_EQ(v.back(), 4.5);
-  EXPECT_TRUE(copy == Buffer(copy.begin(), copy.end()));
+  EXPECT_EQ(v.front(), 0.0);
 }
 
 }  // namespace

@@ -95,6 +95,14 @@ TEST(Budget, AnIdealWheelSpeedLoopRowTakesTheCompensationOut) {
     ASSERT_EQ(s.count("speed_loop.gain"), 1u) << name;
     EXPECT_EQ(std::stod(s.at("speed_loop.gain")), 0.0) << name;
   }
+  // A loop that is already ideal has no error to remove: the row does not apply, rather than
+  // measuring the compensation alone under the loop's name.
+  stack.set("vehicle.ideal_speed_loop=true");
+  const BudgetRow ideal = rowNamed(budgetRows(stack), "wheel_speed_loop");
+  EXPECT_FALSE(ideal.applicable);
+  EXPECT_TRUE(ideal.settings.empty());
+  EXPECT_NE(ideal.not_applicable.find("vehicle.ideal_speed_loop"), std::string::npos)
+      << ideal.not_applicable;
 }
 
 nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readFile(p)); }

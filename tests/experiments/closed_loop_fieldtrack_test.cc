@@ -91,7 +91,7 @@ std::vector<double> stripEstimateErrors(const RunResult& r) {
 }
 
 // The error budget's floor on stack=fieldtrack: every error source removed, the wheel-speed
-// loop ideal and the sensors without noise. The wheel speed then sits exactly at its 2 m/s bound
+// loop ideal (and so not compensated) and the sensors without noise. The wheel speed then sits exactly at its 2 m/s bound
 // while the tractor catches up with the reference in the first seconds; a noise-free sensor
 // holding one value is not a frozen one, so the run goes on to its end (the supervisor watched the
 // wheel-speed sensor and safe-stopped at 3.6 s while `sensors.wheel_speed.noise=false` left its
@@ -106,6 +106,7 @@ TEST(ClosedLoopFieldtrackTest, ASensorWithItsOwnNoiseOffIsNotTakenForFrozen) {
                 {"sensors.wheel_speed.noise", "false"},
                 {"sensors.steer_rate.noise", "false"},
                 {"vehicle.ideal_speed_loop", "true"},
+                {"speed_loop.gain", "0"},
                 {"estimator", "truth"}});
   const LoopSupervisorOptions o = supervisorOptionsFrom(sc);
   EXPECT_FALSE(o.gps_noisy);

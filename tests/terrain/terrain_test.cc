@@ -134,7 +134,6 @@ TEST(TerrainTest, BadOptionIsNamed) {
   }
 }
 
-// Generation of the default 60 x 80 m field at 0.1 m must not matter in a batch.
 /// The grid summed wave by wave over the whole grid, the most direct order of the sum: each
 /// point adds its waves' terms one after the other from 0, then the bumps are centred and scaled
 /// to their RMS.
@@ -180,6 +179,7 @@ TEST(TerrainTest, TheBlockedWaveSumGivesTheBitsOfTheWaveByWaveSum) {
   o.size_y_m = 16.2;
   o.slope = 0.05;
   o.side_slope = -0.02;
+  // Without AVX2 on this CPU both passes take the baseline kernels.
   for (const bool avx2 : {true, false}) {
     o.avx2_kernels = avx2;
     const Terrain t(o);
@@ -187,11 +187,11 @@ TEST(TerrainTest, TheBlockedWaveSumGivesTheBitsOfTheWaveByWaveSum) {
     const std::vector<float> ref = heightsWaveByWave(o, t.cols(), t.rows(), t.x0_m(), t.y0_m());
     ASSERT_EQ(t.heights().size(), ref.size());
     EXPECT_EQ(std::memcmp(t.heights().data(), ref.data(), ref.size() * sizeof(float)), 0)
-        << (avx2 ? "AVX2 kernels" : "baseline kernels");
+        << (avx2 && terrainAvx2Available() ? "AVX2 kernels" : "baseline kernels");
   }
-  if (!terrainAvx2Available()) GTEST_SKIP() << "no AVX2 on this CPU: only the baseline ran";
 }
 
+// Generation of the default 60 x 80 m field at 0.1 m must not matter in a batch.
 TEST(TerrainTest, DefaultFieldGeneratesQuickly) {
   const auto t0 = std::chrono::steady_clock::now();
   const Terrain t{TerrainOptions{}};
