@@ -22,19 +22,6 @@ void require(bool ok, const char* option, const std::string& expected, double fo
 /// two lanes where the compiler vectorizes it.
 void addWavesBaseline(double* const* rows, int nr, const double* a, const double* b,
                       const double* c, const double* s, int n) {
-  if (nr == 4) {
-    double *r0 = rows[0], *r1 = rows[1], *r2 = rows[2], *r3 = rows[3];
-    const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
-    const double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
-    for (int i = 0; i < n; ++i) {
-      const double ai = a[i], bi = b[i];
-      r0[i] += ai * c0 + bi * s0;
-      r1[i] += ai * c1 + bi * s1;
-      r2[i] += ai * c2 + bi * s2;
-      r3[i] += ai * c3 + bi * s3;
-    }
-    return;
-  }
   for (int r = 0; r < nr; ++r) {
     double* row = rows[r];
     const double cr = c[r], sr = s[r];
@@ -64,14 +51,6 @@ FT_END_AVX2_TARGET
 #endif
 
 }  // namespace
-
-bool terrainAvx2Available() {
-#if FT_AVX2_KERNELS
-  return ocp::kernels::avx2Available();
-#else
-  return false;
-#endif
-}
 
 void validate(const TerrainOptions& o) {
   require(o.size_x_m > 0.0, "size_x_m", "> 0", o.size_x_m);
@@ -166,7 +145,7 @@ void Terrain::generateHeights() {
     // columns' tables stream through it once per block instead of the whole grid once per
     // component.
     constexpr int kBlock = 4;
-    const bool avx2 = options_.avx2_kernels && terrainAvx2Available();
+    const bool avx2 = options_.avx2_kernels && ocp::kernels::avx2Available();
     std::vector<double> cy(static_cast<std::size_t>(K) * kBlock), sy(cy.size());
     for (int j0 = 0; j0 < rows_; j0 += kBlock) {
       const int nr = std::min(kBlock, rows_ - j0);

@@ -52,9 +52,6 @@ struct TerrainOptions {
   bool avx2_kernels = true;
 };
 
-/// True where the terrain's four-lane kernels are compiled in and the CPU has AVX2.
-bool terrainAvx2Available();
-
 /// One plane wave of the bumps before their scaling to bump_rms_m: amp sin(kx x + ky y + phase),
 /// x and y from the grid's first point [m].
 struct BumpWave {

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "engine/ocp/dispatched_kernels.h"
+
 namespace ft {
 namespace {
 
@@ -187,7 +189,7 @@ TEST(TerrainTest, TheBlockedWaveSumGivesTheBitsOfTheWaveByWaveSum) {
     const std::vector<float> ref = heightsWaveByWave(o, t.cols(), t.rows(), t.x0_m(), t.y0_m());
     ASSERT_EQ(t.heights().size(), ref.size());
     EXPECT_EQ(std::memcmp(t.heights().data(), ref.data(), ref.size() * sizeof(float)), 0)
-        << (avx2 && terrainAvx2Available() ? "AVX2 kernels" : "baseline kernels");
+        << (avx2 && ocp::kernels::avx2Available() ? "AVX2 kernels" : "baseline kernels");
   }
 }
 
