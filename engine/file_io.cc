@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <regex>
 #include <stdexcept>
 #include <utility>
 
@@ -58,6 +60,22 @@ std::string temporaryPath(const std::string& path, const std::string& suffix) {
   host[sizeof host - 1] = '\0';
   return path + ".tmp." + host + "." + std::to_string(static_cast<long>(getpid())) + "." +
          std::to_string(temporary_counter.fetch_add(1)) + suffix;
+}
+
+bool isTemporaryName(const std::string& filename) {
+  // NAME.tmp.HOST.PID.N, then an optional ".EXT"; HOST may hold dots itself.
+  static const std::regex form(R"(.+\.tmp\..+\.[0-9]+\.[0-9]+(\.[A-Za-z0-9]+)?)");
+  return std::regex_match(filename, form);
+}
+
+int removeTemporaryFiles(const std::string& dir) {
+  int removed = 0;
+  for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(dir)) {
+    if (!e.is_regular_file() || !isTemporaryName(e.path().filename().string())) continue;
+    std::error_code ignored;  // gone already is as good as removed
+    if (std::filesystem::remove(e.path(), ignored)) ++removed;
+  }
+  return removed;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {

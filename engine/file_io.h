@@ -45,6 +45,15 @@ bool writeFileIfAbsent(const std::string& path, const std::string& text);
 /// reads, e.g. ".mp4").
 std::string temporaryPath(const std::string& path, const std::string& suffix = "");
 
+/// Whether `filename` (a name without its directory) has temporaryPath's form.
+bool isTemporaryName(const std::string& filename);
+
+/// Removes the temporary files (temporaryPath's names) directly inside `dir`, which writers
+/// killed before they committed leave behind; returns how many. Only for a directory that no
+/// other process writes to at the time, such as the folder of a run that has ended.
+/// @throws std::filesystem::filesystem_error where `dir` cannot be read.
+int removeTemporaryFiles(const std::string& dir);
+
 /// The whole content of the file at `path`.
 /// @throws std::runtime_error "PATH: cannot open the file: REASON" or "PATH: cannot read the
 ///         file: REASON", the reason the system's (e.g. "No such file or directory").

@@ -461,6 +461,7 @@ class BatchRunner {
     const fs::path run_dir = batchRunDir(dir_.string(), k);
     fs::create_directories(run_dir);
     fs::remove(run_dir / "failure.json");
+    removeTemporaryFiles(run_dir.string());  // from a batch killed outright (SIGKILL)
     try {
       writeFileAtomically(run_dir / "scenario.yaml", plan_.scenarioOf(k).toYaml(versionString()));
     } catch (const ScenarioError& e) {
@@ -499,6 +500,9 @@ class BatchRunner {
         progress_.runEnded(false);
         continue;
       }
+      // A run killed while it wrote its outputs leaves their temporary files; nothing else
+      // writes to its folder now.
+      removeTemporaryFiles(run_dir.string());
       const bool stopped = pool_.stopSignal() != 0 && e.signaled &&
                            (e.code == SIGINT || e.code == SIGTERM || e.code == SIGKILL);
       if (stopped) {

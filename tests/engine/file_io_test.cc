@@ -163,6 +163,32 @@ TEST(TemporaryPath, EveryCallNamesAnotherFileAndKeepsTheSuffix) {
   EXPECT_EQ(a.substr(a.size() - 4), ".mp4") << a;
 }
 
+TEST(RemoveTemporaryFiles, RemovesTheTemporariesOfUncommittedWritesAndKeepsEveryOtherFile) {
+  const fs::path dir = freshDir("leftovers");
+  const char* kept[] = {"summary.json", "samples.csv", "notes.tmp", "a.tmp.b", "x.tmp.host.12"};
+  for (const char* name : kept) {
+    writeFileAtomically((dir / name).string(), "kept\n");
+  }
+  // What a writer killed between writing and committing leaves: its temporary files.
+  const std::string left[] = {temporaryPath((dir / "samples.csv").string()),
+                              temporaryPath((dir / "video.mp4").string(), ".mp4"),
+                              (dir / "timing.csv.tmp.node-1.cluster.org.4711.3").string()};
+  for (const std::string& path : left) {
+    std::ofstream(path) << "part";
+    EXPECT_TRUE(isTemporaryName(fs::path(path).filename().string())) << path;
+  }
+  fs::create_directories(temporaryPath((dir / "frames").string()));  // a folder is not touched
+
+  EXPECT_EQ(removeTemporaryFiles(dir.string()), 3);
+  for (const std::string& path : left) EXPECT_FALSE(fs::exists(path)) << path;
+  EXPECT_EQ(entriesIn(dir), 6u);
+  for (const char* name : kept) {
+    EXPECT_FALSE(isTemporaryName(name)) << name;
+    EXPECT_EQ(contentsOf(dir / name), "kept\n") << name;
+  }
+  EXPECT_EQ(removeTemporaryFiles(dir.string()), 0);
+}
+
 TEST(WriteFileAtomically, AMissingDirectoryNamesTheFileAndTheReason) {
   const std::string path = (freshDir("nodir") / "no" / "summary.json").string();
   const std::string e = errorOf([&] { writeFileAtomically(path, "x"); });

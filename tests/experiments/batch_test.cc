@@ -174,6 +174,27 @@ TEST(Batch, ResumeSkipsCompleteRunsAndChangedOptionsAreRefused) {
   EXPECT_EQ(completeRuns(dir), 4);
 }
 
+// A run killed while writing its outputs left their temporary files in its folder.
+TEST(Batch, ARunKilledBeforeItsOutputsAreCommittedLeavesNoTemporaryFile) {
+  const fs::path root = freshDir("ft_batch_tmp");
+  const fs::path dir = root / "b";
+  // The wrapper plays a run killed between writing its outputs and renaming them: it leaves a
+  // temporary file of run 1's samples and dies of SIGKILL. Run 0 finds one from a killed batch.
+  testing::writeScript(root / "die.sh",
+                       "case \"$3\" in */runs/1/*) echo part > \"$5/samples.csv.tmp.h.7.0\"; "
+                       "kill -KILL $$ ;; esac\nexec \"$@\"\n");
+  fs::create_directories(dir / "runs" / "0");
+  std::ofstream(dir / "runs" / "0" / "summary.json.tmp.h.8.0") << "part";
+  const auto r = testing::shell("FIELDTRACK_BATCH_WRAPPER=" + (root / "die.sh").string() + " " +
+                                FIELDTRACK_EXE + " batch --runs 2 --out " + dir.string() + kShort);
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(readJson(dir / "runs" / "1" / "failure.json")["signal"], SIGKILL);
+  EXPECT_TRUE(fs::exists(dir / "runs" / "0" / "summary.json"));
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
+}
+
 /// A batch of `runs` slowed down so that it is surely midway when it is stopped (every run takes
 /// at least 0.2 s), started in the background and waited on until 3 runs are complete. Its
 /// command line is `args`, its output root/first.log; own_group as testing::startFieldtrack.
