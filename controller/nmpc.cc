@@ -24,6 +24,7 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
       qp_solver_(kNu * options.horizon + 1, 2 * options.horizon,
                  ocp::QpOptions{options.max_qp_iterations}),
       ref_xy_(Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, options.horizon + 1)),
+      ref_heading_(Eigen::VectorXd::Zero(options.horizon + 1)),
       z_(options.horizon + 1, AugVec::Zero()),
       u_(options.horizon, ControlVec::Zero()),
       dg_du1hat_(Eigen::VectorXd::Zero(kNu * options.horizon)),
@@ -38,15 +39,14 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
   qp_.ub = Eigen::VectorXd::Zero(n);
   qp_.lbA = Eigen::VectorXd::Zero(m);
   qp_.ubA = Eigen::VectorXd::Zero(m);
-  // Constant residual Jacobians: the state rows pick x, y; the input rows are diag(sqrt(D_u)).
+  // Residual Jacobians: the state rows pick x, y (constant unless the weights turn with the
+  // reference's heading); the input rows are diag(sqrt(D_u)).
   const double su1 = std::sqrt(options_.weight_u1), su2 = std::sqrt(options_.weight_u2);
   for (int i = 0; i <= N_; ++i) {
-    const bool terminal = i == N_;
     cond_.Rz(i).setZero();
-    cond_.Rz(i)(0, Ix::x) = std::sqrt(terminal ? options_.terminal_weight_x : options_.weight_x);
-    cond_.Rz(i)(1, Ix::y) = std::sqrt(terminal ? options_.terminal_weight_y : options_.weight_y);
-    if (!terminal) cond_.Ru(i) = Eigen::Vector2d(su1, su2).asDiagonal();
+    if (i < N_) cond_.Ru(i) = Eigen::Vector2d(su1, su2).asDiagonal();
   }
+  setPositionRows();
   // The steering-angle rows: delta_i depends on u2_0..u2_{i-1} with coefficient Ts (delta' = u2),
   // and on the slack with -1 (upper) / +1 (lower). Rows 2(i-1) upper, 2(i-1)+1 lower.
   const double Ts = options_.sample_period_s;
@@ -57,6 +57,31 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
     }
     qp_.A(2 * (i - 1), n - 1) = -1.0;
     qp_.A(2 * (i - 1) + 1, n - 1) = 1.0;
+  }
+}
+
+Eigen::Matrix2d Nmpc::positionRows(int i) const {
+  const bool terminal = i == N_;
+  const double wx = terminal ? options_.terminal_weight_x : options_.weight_x;
+  const double wy = terminal ? options_.terminal_weight_y : options_.weight_y;
+  Eigen::Matrix2d rows = Eigen::Matrix2d::Zero();
+  if (options_.lateral_weight_factor == 1.0) {
+    rows(0, 0) = std::sqrt(wx);
+    rows(1, 1) = std::sqrt(wy);
+    return rows;
+  }
+  // Row 0 the along-track error, row 1 the lateral one (left of the heading), each scaled.
+  const double c = std::cos(ref_heading_(i)), s = std::sin(ref_heading_(i));
+  const double sa = std::sqrt(wx), sl = std::sqrt(options_.lateral_weight_factor * wx);
+  rows << sa * c, sa * s, -sl * s, sl * c;
+  return rows;
+}
+
+void Nmpc::setPositionRows() {
+  for (int i = 0; i <= N_; ++i) {
+    const Eigen::Matrix2d rows = positionRows(i);
+    cond_.Rz(i).col(Ix::x) = rows.col(0);
+    cond_.Rz(i).col(Ix::y) = rows.col(1);
   }
 }
 
@@ -72,6 +97,7 @@ void Nmpc::initialize(const AugVec& z0, double u1_guess_mps) {
 }
 
 void Nmpc::linearize(bool extend) {
+  if (options_.lateral_weight_factor != 1.0) setPositionRows();  // they turn with the reference
   AugVec z_next;
   for (int i = 0; i <= N_; ++i) {
     if (i < N_) {
@@ -201,16 +227,17 @@ double Nmpc::simulatedCost(const AugVec& z0, double u1_hat_mps,
                            const std::vector<ControlVec>& u) const {
   AugVec z = z0;
   double cost = 0.0, slack = 0.0;
+  auto positionCost = [&](int i) {
+    const Eigen::Vector2d e(z(Ix::x) - ref_xy_(0, i), z(Ix::y) - ref_xy_(1, i));
+    return (positionRows(i) * e).squaredNorm();
+  };
   for (int i = 0; i < N_; ++i) {
-    const double ex = z(Ix::x) - ref_xy_(0, i), ey = z(Ix::y) - ref_xy_(1, i);
     const double e1 = u[i](Ix::u1) - u1_hat_mps, e2 = u[i](Ix::u2);
-    cost += options_.weight_x * ex * ex + options_.weight_y * ey * ey +
-            options_.weight_u1 * e1 * e1 + options_.weight_u2 * e2 * e2;
+    cost += positionCost(i) + options_.weight_u1 * e1 * e1 + options_.weight_u2 * e2 * e2;
     z = integrator_.integrate(z, u[i]);
     slack = std::max(slack, std::abs(z(Ix::delta)) - options_.steer_angle_max_rad);
   }
-  const double ex = z(Ix::x) - ref_xy_(0, N_), ey = z(Ix::y) - ref_xy_(1, N_);
-  cost += options_.terminal_weight_x * ex * ex + options_.terminal_weight_y * ey * ey;
+  cost += positionCost(N_);
   // Gauss–Newton minimises 1/2 |r|^2; the slack enters as rho s + 1/2 w_s s^2.
   slack = std::max(slack, 0.0);
   return 0.5 * cost + options_.soft_penalty * slack + 0.5 * options_.slack_weight * slack * slack;

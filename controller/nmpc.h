@@ -33,15 +33,19 @@ namespace ft {
 
 /// NMPC options; the defaults are the paper's (Sec. 4.1 and 5).
 struct NmpcOptions {
-  int horizon = 15;                                   ///< N intervals [-]
-  double sample_period_s = 0.2;                       ///< Ts [s]
-  int integrator_steps = 1;                           ///< RK4 steps per interval [-]
-  double weight_x = 1.0;                              ///< D(0,0) [1/m^2]
-  double weight_y = 1.0;                              ///< D(1,1) [1/m^2]
-  double weight_u1 = 5.0;                             ///< D(2,2) [s^2/m^2]
-  double weight_u2 = 5.0;                             ///< D(3,3) [s^2/rad^2]
-  double terminal_weight_x = 10.0;                    ///< E(0,0) [1/m^2]
-  double terminal_weight_y = 10.0;                    ///< E(1,1) [1/m^2]
+  int horizon = 15;                 ///< N intervals [-]
+  double sample_period_s = 0.2;     ///< Ts [s]
+  int integrator_steps = 1;         ///< RK4 steps per interval [-]
+  double weight_x = 1.0;            ///< D(0,0) [1/m^2]
+  double weight_y = 1.0;            ///< D(1,1) [1/m^2]
+  double weight_u1 = 5.0;           ///< D(2,2) [s^2/m^2]
+  double weight_u2 = 5.0;           ///< D(3,3) [s^2/rad^2]
+  double terminal_weight_x = 10.0;  ///< E(0,0) [1/m^2]
+  double terminal_weight_y = 10.0;  ///< E(1,1) [1/m^2]
+  /// f: the position error weighted in the reference's path frame, across the reference heading
+  /// f times along it, D's and E's x, y block R(psi_ref)' diag(w, f w) R(psi_ref) with w =
+  /// weight_x = weight_y (terminal: the terminal weights). 1 = the paper's D and E as they are [-].
+  double lateral_weight_factor = 1.0;
   double steer_rate_max_radps = 35.0 * M_PI / 180.0;  ///< |u2| bound [rad/s]
   double steer_angle_max_rad = 35.0 * M_PI / 180.0;   ///< soft |delta| bound [rad]
   double speed_min_mps = 0.0;                         ///< u1 lower bound [m/s]
@@ -88,6 +92,8 @@ class Nmpc {
 
   /// Position references (x, y) at the nodes t_k + i Ts, i = 0..N, for the next feedback phase.
   Eigen::Matrix<double, 2, Eigen::Dynamic>& references() { return ref_xy_; }
+  /// The reference's heading at the same nodes [rad]; read only with lateral_weight_factor != 1.
+  Eigen::VectorXd& referenceHeadings() { return ref_heading_; }
 
   /// Preparation phase: shift the previous solution (if `shift`), integrate and linearize along
   /// the guess, condense, factorize the condensed Hessian. No allocation.
@@ -121,6 +127,11 @@ class Nmpc {
   // the integration of the last interval.
   void linearize(bool extend);
   bool solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w);
+  // Node i's position weight, its sqrt as a 2x2 block: diag(sqrt(D_x), sqrt(D_y)) or, with
+  // lateral_weight_factor != 1, diag(sqrt(w), sqrt(f w)) R(psi_ref,i).
+  Eigen::Matrix2d positionRows(int i) const;
+  // positionRows(i) written into the condensing's state rows.
+  void setPositionRows();
 
   KinematicModel model_;
   NmpcOptions options_;
@@ -130,6 +141,7 @@ class Nmpc {
   ocp::DenseQpSolver qp_solver_;
 
   Eigen::Matrix<double, 2, Eigen::Dynamic> ref_xy_;
+  Eigen::VectorXd ref_heading_;
   std::vector<AugVec> z_;      // solution / guess states z_0..z_N
   std::vector<ControlVec> u_;  // solution / guess controls u_0..u_{N-1}
   double u1_hat_prep_ = 0.0;   // speed reference the preparation linearized with

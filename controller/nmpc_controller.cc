@@ -22,6 +22,7 @@ NmpcController::NmpcController(const KinematicModel& model, const NmpcOptions& o
 
 void NmpcController::fillReferences(double t_s) {
   auto& refs = nmpc_.references();
+  auto& headings = nmpc_.referenceHeadings();
   const double Ts = nmpc_.options().sample_period_s;
   const double t_end = reference_.duration_s();
   const ReferencePoint last = reference_.at(t_end);
@@ -32,12 +33,14 @@ void NmpcController::fillReferences(double t_s) {
       const ReferencePoint r = reference_.at(t);
       refs(0, i) = r.x_m + shift_W_m_.x();
       refs(1, i) = r.y_m + shift_W_m_.y();
+      headings(i) = r.heading_rad;
     } else {
       // Past its end the reference goes on along its last tangent at its last speed, so the
       // horizon never sees a reference that stops dead (the run ends at the reference's end).
       const double ds = v_end * (t - t_end);
       refs(0, i) = last.x_m + ds * std::cos(last.heading_rad);
       refs(1, i) = last.y_m + ds * std::sin(last.heading_rad);
+      headings(i) = last.heading_rad;
     }
   }
 }
@@ -107,6 +110,21 @@ NmpcOptions nmpcOptionsFrom(const ScenarioReader& sc) {
   o.weight_u2 = sc.getDouble("nmpc.weight_u2");
   o.terminal_weight_x = sc.getDouble("nmpc.terminal_weight_x");
   o.terminal_weight_y = sc.getDouble("nmpc.terminal_weight_y");
+  o.lateral_weight_factor = sc.getDouble("nmpc.lateral_weight_factor");
+  if (o.lateral_weight_factor != 1.0) {
+    // The path frame's weights are w along and f w across: one w for x and y, or the error's
+    // weight would depend on how the field lies on the map.
+    for (const auto& [x, y] :
+         {std::pair<const char*, const char*>{"nmpc.weight_x", "nmpc.weight_y"},
+          {"nmpc.terminal_weight_x", "nmpc.terminal_weight_y"}}) {
+      if (sc.getDouble(x) != sc.getDouble(y)) {
+        throw ScenarioError("scenario", y,
+                            std::string(y) + " must equal " + x + " (" + sc.text(x) +
+                                ") when nmpc.lateral_weight_factor is not 1 (" +
+                                sc.text("nmpc.lateral_weight_factor") + "), found " + sc.text(y));
+      }
+    }
+  }
   o.steer_rate_max_radps = sc.getRadians("nmpc.steer_rate_max_degps");
   o.steer_angle_max_rad = sc.getRadians("nmpc.steer_angle_max_deg");
   o.speed_min_mps = sc.getDouble("nmpc.speed_min_mps");
@@ -117,8 +135,9 @@ NmpcOptions nmpcOptionsFrom(const ScenarioReader& sc) {
   o.max_failures = o.horizon;
   if (o.speed_min_mps > o.speed_max_mps) {
     throw ScenarioError("scenario", "nmpc.speed_min_mps",
-                        "must not exceed nmpc.speed_max_mps (" + sc.text("nmpc.speed_max_mps") +
-                            " m/s), found " + sc.text("nmpc.speed_min_mps"));
+                        "nmpc.speed_min_mps must not exceed nmpc.speed_max_mps (" +
+                            sc.text("nmpc.speed_max_mps") + " m/s), found " +
+                            sc.text("nmpc.speed_min_mps"));
   }
   return o;
 }
@@ -137,6 +156,7 @@ ControllerComponent nmpcComponent() {
     real("nmpc.weight_u2", "s^2/rad^2", 5.0, closed(0, 1e6), "stage weight on the steering rate"),
     real("nmpc.terminal_weight_x", "1/m^2", 10.0, closed(0, 1e6), "terminal weight on the x position error (E of Eq. 5)"),
     real("nmpc.terminal_weight_y", "1/m^2", 10.0, closed(0, 1e6), "terminal weight on the y position error (E of Eq. 5)"),
+    real("nmpc.lateral_weight_factor", "", 1.0, closed(0.01, 100), "the position error weighted in the reference's path frame: across the path f times along it (f w against w, w = weight_x = weight_y); 1 = the paper's D and E"),
     real("nmpc.speed_min_mps", "m/s", 0.0, closed(-5, 10), "lower bound on the wheel speed u1"),
     real("nmpc.soft_penalty", "1/rad", 1000.0, closed(0, 1e9), "exact-penalty weight on the steering-angle slack"),
     real("nmpc.levenberg_marquardt", "", 0.0, closed(0, 1e6), "Levenberg-Marquardt term added to the Gauss-Newton Hessian's diagonal"),
@@ -145,10 +165,11 @@ ControllerComponent nmpcComponent() {
     real("nmpc.lateral_integral_max_m", "m", 0.3, closed(0, 5), "offset-free tracking: bound of the references' sideways shift"),
   };
   // clang-format on
-  // What `fieldtrack tune` searches: the input weights against the paper's position weights of 1
-  // (scaling every weight together leaves the optimum where it is; x and y stay equal, so that a
-  // tuning does not depend on how the field lies on the map).
-  c.tunable_keys = {"nmpc.weight_u1", "nmpc.weight_u2"};
+  // What `fieldtrack tune` searches: the input weights and the path frame's lateral factor
+  // against the paper's position weights of 1 (scaling every weight together leaves the optimum
+  // where it is; x and y stay equal, so that a tuning does not depend on how the field lies on the
+  // map).
+  c.tunable_keys = {"nmpc.weight_u1", "nmpc.weight_u2", "nmpc.lateral_weight_factor"};
   c.make = [](const ScenarioReader& sc,
               const ControllerContext& ctx) -> std::unique_ptr<Controller> {
     LateralIntegralOptions integral;

@@ -378,6 +378,7 @@ struct TuneCommand {
   CLI::App* app = nullptr;
   ScenarioArgs scenario;
   int seeds = 5, rounds = 10;
+  std::vector<std::string> keys;
 };
 
 void add(CLI::App& root, TuneCommand& c) {
@@ -388,11 +389,15 @@ void add(CLI::App& root, TuneCommand& c) {
       ->check(CLI::Range(1, 1000));
   c.app->add_option("--rounds", c.rounds, "at most this many sweeps over the gains")
       ->check(CLI::Range(1, 100));
+  c.app
+      ->add_option("--keys", c.keys,
+                   "the keys to search, comma-separated, instead of the controller's own")
+      ->delimiter(',');
 }
 
 int execute(const TuneCommand& c) {
   const ft::Scenario sc = resolveScenario(c.scenario);
-  const ft::TuneResult t = ft::tuneController(sc, c.seeds, c.rounds);
+  const ft::TuneResult t = ft::tuneController(sc, c.seeds, c.rounds, c.keys);
   std::printf("tuning %s over %d seeds: %.4f m -> %.4f m in %d evaluations\n",
               sc.getString("controller").c_str(), c.seeds, t.initial_objective_m, t.objective_m,
               t.evaluations);

@@ -23,6 +23,22 @@ std::vector<std::string> tunedKeys(const std::string& controller) {
   return c.tunable_keys;
 }
 
+std::vector<std::string> tuneKeys(const std::string& controller,
+                                  const std::vector<std::string>& requested) {
+  if (requested.empty()) return tunedKeys(controller);
+  for (const std::string& key : requested) {
+    const KeySpec* spec = findScenarioKey(key);
+    if (!spec) throw ScenarioError("tune --keys", key, "unknown key '" + key + "'");
+    if (spec->type != KeyType::kDouble || !(spec->min >= 0.0)) {
+      throw ScenarioError("tune --keys", key,
+                          "'" + key +
+                              "' is not a real-valued key with positive values; the search "
+                              "scales each value by factors of 2^(+-1/2)");
+    }
+  }
+  return requested;
+}
+
 double tuneObjective(const Scenario& sc, int seeds) {
   std::vector<double> v;
   for (int k = 0; k < seeds; ++k) {
@@ -34,10 +50,11 @@ double tuneObjective(const Scenario& sc, int seeds) {
   return v[v.size() / 2];
 }
 
-TuneResult tuneController(const Scenario& base, int seeds, int max_rounds) {
+TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
+                          const std::vector<std::string>& requested) {
   Scenario best = base;
   TuneResult r;
-  const std::vector<std::string> keys = tunedKeys(base.getString("controller"));
+  const std::vector<std::string> keys = tuneKeys(base.getString("controller"), requested);
   double f_best = tuneObjective(best, seeds);
   r.initial_objective_m = f_best;
   ++r.evaluations;

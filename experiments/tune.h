@@ -29,6 +29,14 @@ std::vector<std::string> tunedKeys(const std::string& controller);
 /// Objective of a scenario over `seeds` seeds starting at the scenario's seed.
 double tuneObjective(const Scenario& sc, int seeds);
 
-TuneResult tuneController(const Scenario& base, int seeds, int max_rounds);
+/// The keys a tuning searches: `requested` where given (each a real-valued scenario key whose
+/// values are positive, since the search scales them; ScenarioError naming the key otherwise),
+/// else tunedKeys(controller).
+std::vector<std::string> tuneKeys(const std::string& controller,
+                                  const std::vector<std::string>& requested);
+
+/// The coordinate search over `keys` (tuneKeys(controller, {}) where empty).
+TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
+                          const std::vector<std::string>& keys = {});
 
 }  // namespace ft

@@ -12,9 +12,11 @@
 //        u1_min <= u1_i <= u1_max,  |u2_i| <= u2_max,  s >= 0,
 //        delta_i - s <= delta_max,  delta_i + s >= -delta_max   (i = 1..N),
 //
-// with ex_i = x_i - x_ref_i, ey_i = y_i - y_ref_i. Variables w = (u1_0, u2_0, ..., u1_{N-1},
-// u2_{N-1}, s). Nothing of the Nmpc's condensing or QP is used; the RK4 map and its sensitivities
-// come from ft::ocp::Rk4Sensitivity, tested separately against finite differences.
+// with ex_i = x_i - x_ref_i, ey_i = y_i - y_ref_i; with a lateral weight factor f != 1 the
+// position terms are w a_i^2 + f w l_i^2 instead (w = w_x = w_y, terminal E_x = E_y), a_i and l_i
+// the error along and across the reference's heading at node i. Variables w = (u1_0, u2_0, ...,
+// u1_{N-1}, u2_{N-1}, s). Nothing of the Nmpc's condensing or QP is used; the RK4 map and its
+// sensitivities come from ft::ocp::Rk4Sensitivity, tested separately against finite differences.
 // Frames: world x east, y north; heading from +x, counter-clockwise. SI units.
 
 #include <gtest/gtest.h>
@@ -74,6 +76,7 @@ struct Sample {
   AugVec z0 = AugVec::Zero();
   double u1_hat_mps = 0.0;
   RefXY ref_xy;
+  VecX ref_heading;  ///< the reference's heading at the nodes [rad]
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -114,10 +117,23 @@ class ShootingProgram {
       const double wy = terminal ? options_.terminal_weight_y : options_.weight_y;
       const double ex = z(Ix::x) - sample_.ref_xy(0, i);
       const double ey = z(Ix::y) - sample_.ref_xy(1, i);
-      cost += wx * ex * ex + wy * ey * ey;
-      if (grad_f) {
-        grad_f->noalias() += wx * ex * J_z_w.row(Ix::x).transpose();
-        grad_f->noalias() += wy * ey * J_z_w.row(Ix::y).transpose();
+      const double f_lat = options_.lateral_weight_factor;
+      if (f_lat == 1.0) {
+        cost += wx * ex * ex + wy * ey * ey;
+        if (grad_f) {
+          grad_f->noalias() += wx * ex * J_z_w.row(Ix::x).transpose();
+          grad_f->noalias() += wy * ey * J_z_w.row(Ix::y).transpose();
+        }
+      } else {
+        const double c = std::cos(sample_.ref_heading(i)), sn = std::sin(sample_.ref_heading(i));
+        const double along = c * ex + sn * ey, lateral = -sn * ex + c * ey;
+        cost += wx * along * along + f_lat * wx * lateral * lateral;
+        if (grad_f) {
+          const double gx = wx * along * c - f_lat * wx * lateral * sn;
+          const double gy = wx * along * sn + f_lat * wx * lateral * c;
+          grad_f->noalias() += gx * J_z_w.row(Ix::x).transpose();
+          grad_f->noalias() += gy * J_z_w.row(Ix::y).transpose();
+        }
       }
       if (i > 0) {
         const double delta = z(Ix::delta);
@@ -452,7 +468,13 @@ Sample makeSample(const OracleCase& c, const AugVec& z0, double u1_hat_mps, doub
   s.z0 = z0;
   s.u1_hat_mps = u1_hat_mps;
   s.ref_xy.resize(2, o.horizon + 1);
-  for (int i = 0; i <= o.horizon; ++i) s.ref_xy.col(i) = c.reference(t_s + i * o.sample_period_s);
+  s.ref_heading.resize(o.horizon + 1);
+  for (int i = 0; i <= o.horizon; ++i) {
+    const double t = t_s + i * o.sample_period_s, h = 1e-6;
+    s.ref_xy.col(i) = c.reference(t);
+    const Eigen::Vector2d d = c.reference(t + h) - c.reference(t - h);  // 0 for a fixed point
+    s.ref_heading(i) = std::atan2(d.y(), d.x());
+  }
   return s;
 }
 
@@ -559,6 +581,7 @@ class NmpcOracleCase : public ::testing::TestWithParam<OracleCase> {
                      std::vector<ControlVec>* ipopt_controls) {
     nmpc.initialize(sample.z0, sample.u1_hat_mps);
     nmpc.references() = sample.ref_xy;
+    nmpc.referenceHeadings() = sample.ref_heading;
     const int gn_iterations = nmpc.solveToConvergence(
         sample.z0, sample.u1_hat_mps, kGaussNewtonMaxIterations, kGaussNewtonStepTol);
     EXPECT_GE(gn_iterations, 0) << "Gauss–Newton did not converge";
@@ -583,19 +606,38 @@ class NmpcOracleCase : public ::testing::TestWithParam<OracleCase> {
         cmp.cost_rel_diff, ipopt.w(program.slackIndex()));
     return cmp;
   }
+
+  /// Nmpc::solveToConvergence reaches the Ipopt optimum of the sample at t = 0 under `options`;
+  /// returns the oracle's optimal controls.
+  std::vector<ControlVec> expectGaussNewtonReachesTheIpoptOptimum(const NmpcOptions& options) {
+    const OracleCase& c = GetParam();
+    const KinematicModel model;
+    Nmpc nmpc(model, options);
+    const Sample sample = makeSample(c, augment(c.x0, c.p0), c.u1_hat_mps, 0.0, options);
+    const ShootingProgram program(model, options, sample);
+    std::vector<ControlVec> u_ipopt;
+    const Comparison cmp = compare(nmpc, program, sample, &u_ipopt);
+    EXPECT_LT(cmp.control_diff, kControlTol);
+    EXPECT_LT(cmp.cost_rel_diff, kCostRelTol);
+    return u_ipopt;
+  }
 };
+
+// The path frame's weights (nmpc.lateral_weight_factor): the Nmpc's turned residual rows and its
+// simulated cost state the same program as the oracle's rotated errors.
+TEST_P(NmpcOracleCase, GaussNewtonReachesTheIpoptOptimumWithPathFrameWeights) {
+  NmpcOptions options;
+  options.lateral_weight_factor = 6.0;
+  expectGaussNewtonReachesTheIpoptOptimum(options);
+}
 
 TEST_P(NmpcOracleCase, GaussNewtonReachesTheIpoptOptimum) {
   const OracleCase& c = GetParam();
-  const KinematicModel model;
   const NmpcOptions options;
-  Nmpc nmpc(model, options);
+  const std::vector<ControlVec> u_ipopt = expectGaussNewtonReachesTheIpoptOptimum(options);
   const Sample sample = makeSample(c, augment(c.x0, c.p0), c.u1_hat_mps, 0.0, options);
+  const KinematicModel model;
   const ShootingProgram program(model, options, sample);
-  std::vector<ControlVec> u_ipopt;
-  const Comparison cmp = compare(nmpc, program, sample, &u_ipopt);
-  EXPECT_LT(cmp.control_diff, kControlTol);
-  EXPECT_LT(cmp.cost_rel_diff, kCostRelTol);
 
   // The oracle against itself: limited-memory BFGS instead of the finite-difference Hessian.
   const OracleSolution lbfgs =
@@ -632,6 +674,7 @@ TEST_P(NmpcOracleCase, OneRealTimeIterationFromTheShiftedGuessIsCloseToTheOptimu
   const ShootingProgram program1(model, options, sample1);
 
   nmpc.references() = sample1.ref_xy;
+  nmpc.referenceHeadings() = sample1.ref_heading;
   nmpc.prepare(true);
   const std::vector<ControlVec> u_guess = nmpc.controls();
   nmpc.feedback(z1, u1_hat1);

@@ -55,6 +55,53 @@ TEST(Nmpc, NoHeapAllocationInPreparationOrFeedback) {
   EXPECT_EQ(worst, 0);
 }
 
+// The path frame's weights: the lateral error counts f times the along-track error, whichever
+// way the path lies on the map, so a larger f plans a faster return to the line, the same plan
+// for the same problem turned; and still no allocation.
+TEST(Nmpc, ALateralWeightFactorPullsThePlanOntoThePathWhicheverWayItLies) {
+  const KinematicModel model;
+  struct Plan {
+    double lateral = 0.0;  // sum of squares of the planned nodes' lateral errors [m^2]
+    std::vector<ControlVec> u;
+  };
+  auto plan = [&](double factor, double heading) {
+    const double c = std::cos(heading), s = std::sin(heading);
+    // The tractor 1 m behind the reference and 0.6 m to its right, on the reference's heading.
+    const AugVec z0 =
+        augment(StateVec(-1.0 * c + 0.6 * s, -1.0 * s - 0.6 * c, heading, 0), ParamVec::Ones());
+    NmpcOptions o;
+    o.lateral_weight_factor = factor;
+    Nmpc nmpc(model, o);
+    nmpc.initialize(z0, 1.5);
+    for (int i = 0; i <= nmpc.horizon(); ++i) {
+      const double d = 1.5 * i * o.sample_period_s;
+      nmpc.references()(0, i) = d * c;
+      nmpc.references()(1, i) = d * s;
+      nmpc.referenceHeadings()(i) = heading;
+    }
+    EXPECT_GE(nmpc.solveToConvergence(z0, 1.5, 200, 1e-9), 0) << "f = " << factor;
+    Plan p;
+    p.u = nmpc.controls();
+    for (int i = 1; i <= nmpc.horizon(); ++i) {
+      const AugVec& z = nmpc.states()[i];
+      const double ex = z(Ix::x) - nmpc.references()(0, i), ey = z(Ix::y) - nmpc.references()(1, i);
+      p.lateral += std::pow(-s * ex + c * ey, 2);
+    }
+    test::AllocationCounter counter;
+    nmpc.prepare(true);
+    nmpc.feedback(z0, 1.5);
+    EXPECT_EQ(counter.stop(), 0) << "f = " << factor;
+    return p;
+  };
+  const Plan one = plan(1.0, 30 * kDeg), eight = plan(8.0, 30 * kDeg);
+  EXPECT_LT(eight.lateral, 0.7 * one.lateral) << one.lateral << " " << eight.lateral;
+  const Plan turned = plan(8.0, 120 * kDeg);
+  EXPECT_NEAR(turned.lateral, eight.lateral, 1e-9);
+  for (int i = 0; i < static_cast<int>(eight.u.size()); ++i) {
+    EXPECT_LT((turned.u[i] - eight.u[i]).cwiseAbs().maxCoeff(), 1e-7) << "node " << i;
+  }
+}
+
 TEST(Nmpc, SteeringAngleBoundIsSoftSoAnEstimateBeyondItStillSolves) {
   const KinematicModel model;
   Nmpc nmpc(model, NmpcOptions{});

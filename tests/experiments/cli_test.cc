@@ -67,6 +67,40 @@ TEST(Cli, OutOfRangeValueNamesTheKeyAndTheRange) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Weights in the path frame need one weight for x and y: the error names both keys and values.
+TEST(Cli, ALateralWeightFactorWithUnequalPositionWeightsNamesBothKeys) {
+  const fs::path out = tempDir("ft_cli_lateral");
+  const Result r = fieldtrack(
+      "run --set nmpc.lateral_weight_factor=4 --set nmpc.weight_y=2 --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("nmpc.weight_y must equal nmpc.weight_x (1)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("nmpc.lateral_weight_factor"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // With the factor at 1 the paper's D may weight x and y apart.
+  EXPECT_EQ(
+      fieldtrack("run --set nmpc.weight_y=2 --set duration_s=5 --out " + out.string()).exit_code,
+      0);
+}
+
+// `tune --keys`: a key that is not there, or that the search cannot scale, is named before any
+// run; the keys given are the ones searched.
+TEST(Cli, TuneKeysAreCheckedAndAreTheOnesSearched) {
+  const Result unknown = fieldtrack("tune --keys nmpc.weight_u1,nmpc.horizn");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("unknown key 'nmpc.horizn'"), std::string::npos) << unknown.output;
+  const Result integer = fieldtrack("tune --keys nmpc.horizon");
+  EXPECT_EQ(integer.exit_code, 2) << integer.output;
+  EXPECT_NE(integer.output.find("'nmpc.horizon' is not a real-valued key"), std::string::npos)
+      << integer.output;
+  const Result r = fieldtrack(
+      "tune --set controller=nmpc --set duration_s=20 --seeds 1 --rounds 1 --keys "
+      "nmpc.lateral_weight_factor");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--set nmpc.lateral_weight_factor="), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("nmpc.weight_u"), std::string::npos) << r.output;
+}
+
 TEST(Cli, ScenarioFileErrorNamesFileLineAndKey) {
   const fs::path dir = tempDir("ft_cli_yaml");
   fs::create_directories(dir);
