@@ -267,6 +267,7 @@ const std::vector<std::pair<std::string, std::string>>& fieldtrackLayer() {
       {"speed_loop.gain", "2"},
       {"nmpc.weight_u1", "1.25"},
       {"nmpc.weight_u2", "1.25"},
+      {"nmpc.lateral_weight_factor", "2"},
       {"implement.raise_in_headlands", "true"},
   };
   return layer;

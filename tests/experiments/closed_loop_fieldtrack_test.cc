@@ -91,23 +91,22 @@ std::vector<double> stripEstimateErrors(const RunResult& r) {
 }
 
 // The error budget's floor on stack=fieldtrack: every error source removed, the wheel-speed
-// loop ideal (and so not compensated) and the sensors without noise. The wheel speed then sits exactly at its 2 m/s bound
-// while the tractor catches up with the reference in the first seconds; a noise-free sensor
-// holding one value is not a frozen one, so the run goes on to its end (the supervisor watched the
-// wheel-speed sensor and safe-stopped at 3.6 s while `sensors.wheel_speed.noise=false` left its
-// noise off).
+// loop ideal (and so not compensated) and the sensors without noise. The wheel speed then sits
+// exactly at its 2 m/s bound while the tractor catches up with the reference in the first seconds;
+// a noise-free sensor holding one value is not a frozen one, so the run goes on to its end (the
+// supervisor watched the wheel-speed sensor and safe-stopped at 3.6 s while
+// `sensors.wheel_speed.noise=false` left its noise off).
 TEST(ClosedLoopFieldtrackTest, ASensorWithItsOwnNoiseOffIsNotTakenForFrozen) {
-  const Scenario sc =
-      scenario("fieldtrack", 1,
-               {{"duration_s", "20"},
-                {"terrain.bump_rms_m", "0"},
-                {"sensors.gps.noise", "false"},
-                {"sensors.steer_angle.noise", "false"},
-                {"sensors.wheel_speed.noise", "false"},
-                {"sensors.steer_rate.noise", "false"},
-                {"vehicle.ideal_speed_loop", "true"},
-                {"speed_loop.gain", "0"},
-                {"estimator", "truth"}});
+  const Scenario sc = scenario("fieldtrack", 1,
+                               {{"duration_s", "20"},
+                                {"terrain.bump_rms_m", "0"},
+                                {"sensors.gps.noise", "false"},
+                                {"sensors.steer_angle.noise", "false"},
+                                {"sensors.wheel_speed.noise", "false"},
+                                {"sensors.steer_rate.noise", "false"},
+                                {"vehicle.ideal_speed_loop", "true"},
+                                {"speed_loop.gain", "0"},
+                                {"estimator", "truth"}});
   const LoopSupervisorOptions o = supervisorOptionsFrom(sc);
   EXPECT_FALSE(o.gps_noisy);
   EXPECT_FALSE(o.delta_noisy);
@@ -123,8 +122,8 @@ TEST(ClosedLoopFieldtrackTest, ASensorWithItsOwnNoiseOffIsNotTakenForFrozen) {
 // The paper field: the fieldtrack stack (terrain compensation, the gyro's heading, the
 // wheel-speed loop compensation, its tuned NMPC weights, the implement lifted in the turns) is
 // better on the strips than the paper's on at least 7 of 8 seeds (8 of 8 measured), and its median
-// strip mean over seeds 1-8 is at most 0.115 m (measured 0.101 m; 0.092 m over the 20 seeds of a
-// batch in docs/results.md, against 0.166 m for the paper's stack).
+// strip mean over seeds 1-8 is at most 0.115 m (measured 0.100 m; 0.089 m over the 20 seeds of a
+// batch in docs/results.md, against 0.169 m for the paper's stack).
 TEST(ClosedLoopFieldtrackTest, FieldtrackStackBeatsThePaperStackOnTheStrips) {
   std::vector<double> paper, fieldtrack;
   int better = 0;
@@ -141,11 +140,37 @@ TEST(ClosedLoopFieldtrackTest, FieldtrackStackBeatsThePaperStackOnTheStrips) {
   EXPECT_LE(median(fieldtrack), 0.115);
 }
 
+// The weights in the path frame: the stack's lateral factor of 2 (from `fieldtrack tune` with the
+// baselines' budget) against the paper's isotropic weights, all else the stack's. Better on at
+// least 6 of 8 seeds on the strips and on the turns (measured 7 and 7; over 60 seeds of a batch:
+// 57 and 54).
+TEST(ClosedLoopFieldtrackTest, TheLateralWeightFactorLowersTheErrorOnStripsAndTurns) {
+  std::vector<double> strips_f, strips_1, turns_f, turns_1;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const RunMetrics f = runScenario(scenario("fieldtrack", seed)).metrics;
+    const RunMetrics one =
+        runScenario(scenario("fieldtrack", seed, {{"nmpc.lateral_weight_factor", "1"}})).metrics;
+    strips_f.push_back(f.time_error_true.strips.mean);
+    strips_1.push_back(one.time_error_true.strips.mean);
+    turns_f.push_back(f.time_error_true.headlands.mean);
+    turns_1.push_back(one.time_error_true.headlands.mean);
+  }
+  int strips_better = 0, turns_better = 0;
+  for (int k = 0; k < kSeeds; ++k) {
+    strips_better += strips_f[k] < strips_1[k] ? 1 : 0;
+    turns_better += turns_f[k] < turns_1[k] ? 1 : 0;
+  }
+  std::printf("strips f=2:%s\nstrips f=1:%s\nturns f=2:%s\nturns f=1:%s\n", list(strips_f).c_str(),
+              list(strips_1).c_str(), list(turns_f).c_str(), list(turns_1).c_str());
+  EXPECT_GE(strips_better, 6);
+  EXPECT_GE(turns_better, 6);
+}
+
 // Mud (four-wheel drive), every controller on the fieldtrack stack: the MHE-NMPC, tuned on the
 // paper field, against pure pursuit tuned on mud by `fieldtrack tune` with the same budget (the
 // gains docs/results.md gives). The NMPC is better on the strips on at least 6 of 8 seeds and its
-// median strip mean at least 20 % below pure pursuit's (over the 20 seeds of a batch: better on
-// 19, 0.235 m against 0.339 m).
+// median strip mean at least 20 % below pure pursuit's (measured: better on 7, 0.248 m against
+// 0.319 m; over the 20 seeds of a batch: better on 19, 0.217 m against 0.339 m).
 TEST(ClosedLoopFieldtrackTest, OnMudTheNmpcBeatsTunedPurePursuitOnTheStrips) {
   const std::vector<std::pair<std::string, std::string>> mud = {
       {"soil", "mud"}, {"vehicle.four_wheel_drive", "true"}};
@@ -164,8 +189,9 @@ TEST(ClosedLoopFieldtrackTest, OnMudTheNmpcBeatsTunedPurePursuitOnTheStrips) {
         runScenario(scenario("fieldtrack", seed, pp)).metrics.time_error_true.strips.mean);
     if (nmpc.back() < pursuit.back()) ++better;
   }
-  std::printf("mud strips nmpc:%s\nmud strips pure pursuit:%s\nmedians %.3f / %.3f m, better on %d\n",
-              list(nmpc).c_str(), list(pursuit).c_str(), median(nmpc), median(pursuit), better);
+  std::printf(
+      "mud strips nmpc:%s\nmud strips pure pursuit:%s\nmedians %.3f / %.3f m, better on %d\n",
+      list(nmpc).c_str(), list(pursuit).c_str(), median(nmpc), median(pursuit), better);
   EXPECT_GE(better, 6);
   EXPECT_LE(median(nmpc), 0.8 * median(pursuit));
 }
