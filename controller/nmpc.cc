@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "engine/ocp/line_search.h"
 
@@ -39,6 +40,13 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
   qp_.ub = Eigen::VectorXd::Zero(n);
   qp_.lbA = Eigen::VectorXd::Zero(m);
   qp_.ubA = Eigen::VectorXd::Zero(m);
+  if (options_.lateral_weight_factor != 1.0 &&
+      (options_.weight_x != options_.weight_y ||
+       options_.terminal_weight_x != options_.terminal_weight_y)) {
+    throw std::invalid_argument(
+        "Nmpc: weights in the path frame (lateral_weight_factor != 1) need weight_x == weight_y "
+        "and terminal_weight_x == terminal_weight_y");
+  }
   // Residual Jacobians: the state rows pick x, y (constant unless the weights turn with the
   // reference's heading); the input rows are diag(sqrt(D_u)).
   const double su1 = std::sqrt(options_.weight_u1), su2 = std::sqrt(options_.weight_u2);
@@ -229,7 +237,10 @@ double Nmpc::simulatedCost(const AugVec& z0, double u1_hat_mps,
   double cost = 0.0, slack = 0.0;
   auto positionCost = [&](int i) {
     const Eigen::Vector2d e(z(Ix::x) - ref_xy_(0, i), z(Ix::y) - ref_xy_(1, i));
-    return (positionRows(i) * e).squaredNorm();
+    if (options_.lateral_weight_factor != 1.0) return (positionRows(i) * e).squaredNorm();
+    const bool terminal = i == N_;
+    return (terminal ? options_.terminal_weight_x : options_.weight_x) * e.x() * e.x() +
+           (terminal ? options_.terminal_weight_y : options_.weight_y) * e.y() * e.y();
   };
   for (int i = 0; i < N_; ++i) {
     const double e1 = u[i](Ix::u1) - u1_hat_mps, e2 = u[i](Ix::u2);

@@ -10,6 +10,9 @@
 //        -delta_max - s <= delta_i <= delta_max + s  (i = 1..N),  s >= 0
 //
 // m(x, u) = (x, y, u1, u2), s_i = (x_ref(t_k+i), y_ref(t_k+i), u1_hat_k, 0). Stage 0 is included.
+// With NmpcOptions::lateral_weight_factor f != 1 the x, y block of D and E is turned into the
+// reference's path frame: R_i' diag(w, f w) R_i, R_i = [cos psi_i, sin psi_i; -sin psi_i,
+// cos psi_i] (world to path, psi_i the reference's heading at node i), w = D_x = D_y.
 // The steering-angle bounds are soft with one slack s shared by all nodes and an exact penalty
 // rho (an L-infinity penalty), so an estimate beyond +-35 deg never makes the QP infeasible while
 // keeping the QP at NU N + 1 variables. The factor 1/2 on the tracking terms (Gauss–Newton's
@@ -43,8 +46,8 @@ struct NmpcOptions {
   double terminal_weight_x = 10.0;  ///< E(0,0) [1/m^2]
   double terminal_weight_y = 10.0;  ///< E(1,1) [1/m^2]
   /// f: the position error weighted in the reference's path frame, across the reference heading
-  /// f times along it, D's and E's x, y block R(psi_ref)' diag(w, f w) R(psi_ref) with w =
-  /// weight_x = weight_y (terminal: the terminal weights). 1 = the paper's D and E as they are [-].
+  /// f times along it (the file comment's R_i' diag(w, f w) R_i; w = weight_x = weight_y, at the
+  /// terminal node the terminal weights, which must be equal too). 1 = the paper's D and E [-].
   double lateral_weight_factor = 1.0;
   double steer_rate_max_radps = 35.0 * M_PI / 180.0;  ///< |u2| bound [rad/s]
   double steer_angle_max_rad = 35.0 * M_PI / 180.0;   ///< soft |delta| bound [rad]
@@ -92,7 +95,8 @@ class Nmpc {
 
   /// Position references (x, y) at the nodes t_k + i Ts, i = 0..N, for the next feedback phase.
   Eigen::Matrix<double, 2, Eigen::Dynamic>& references() { return ref_xy_; }
-  /// The reference's heading at the same nodes [rad]; read only with lateral_weight_factor != 1.
+  /// The reference's heading at the same nodes [rad]. With lateral_weight_factor != 1 the
+  /// caller fills it with the references (the weights turn with it); otherwise it is not read.
   Eigen::VectorXd& referenceHeadings() { return ref_heading_; }
 
   /// Preparation phase: shift the previous solution (if `shift`), integrate and linearize along

@@ -32,7 +32,7 @@ std::vector<std::string> tuneKeys(const std::string& controller,
     if (spec->type != KeyType::kDouble || !(spec->min >= 0.0)) {
       throw ScenarioError("tune --keys", key,
                           "'" + key +
-                              "' is not a real-valued key with positive values; the search "
+                              "' is not a real-valued key with non-negative values; the search "
                               "scales each value by factors of 2^(+-1/2)");
     }
   }
@@ -55,6 +55,13 @@ TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
   Scenario best = base;
   TuneResult r;
   const std::vector<std::string> keys = tuneKeys(base.getString("controller"), requested);
+  for (const std::string& key : keys) {
+    if (!(base.getDouble(key) > 0.0)) {
+      throw ScenarioError("tune", key,
+                          "'" + key + "' is " + base.text(key) +
+                              ": a search that scales it cannot move it; start it above 0");
+    }
+  }
   double f_best = tuneObjective(best, seeds);
   r.initial_objective_m = f_best;
   ++r.evaluations;

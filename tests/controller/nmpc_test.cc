@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <stdexcept>
 
 #include "controller/nmpc_controller.h"
 #include "engine/ocp/qp_kkt.h"
@@ -59,6 +60,9 @@ TEST(Nmpc, NoHeapAllocationInPreparationOrFeedback) {
 // way the path lies on the map, so a larger f plans a faster return to the line, the same plan
 // for the same problem turned; and still no allocation.
 TEST(Nmpc, ALateralWeightFactorPullsThePlanOntoThePathWhicheverWayItLies) {
+  constexpr double kLateralShare = 0.7;  // f = 8 leaves at most this share of f = 1's lateral error
+  constexpr double kTurnedTol = 1e-9;    // [m^2] the turned problem's lateral error
+  constexpr double kTurnedControlTol = 1e-7;  // [m/s, rad/s] the turned problem's plan
   const KinematicModel model;
   struct Plan {
     double lateral = 0.0;  // sum of squares of the planned nodes' lateral errors [m^2]
@@ -94,12 +98,17 @@ TEST(Nmpc, ALateralWeightFactorPullsThePlanOntoThePathWhicheverWayItLies) {
     return p;
   };
   const Plan one = plan(1.0, 30 * kDeg), eight = plan(8.0, 30 * kDeg);
-  EXPECT_LT(eight.lateral, 0.7 * one.lateral) << one.lateral << " " << eight.lateral;
+  EXPECT_LT(eight.lateral, kLateralShare * one.lateral) << one.lateral << " " << eight.lateral;
   const Plan turned = plan(8.0, 120 * kDeg);
-  EXPECT_NEAR(turned.lateral, eight.lateral, 1e-9);
+  EXPECT_NEAR(turned.lateral, eight.lateral, kTurnedTol);
   for (int i = 0; i < static_cast<int>(eight.u.size()); ++i) {
-    EXPECT_LT((turned.u[i] - eight.u[i]).cwiseAbs().maxCoeff(), 1e-7) << "node " << i;
+    EXPECT_LT((turned.u[i] - eight.u[i]).cwiseAbs().maxCoeff(), kTurnedControlTol) << "node " << i;
   }
+  // Unequal x and y weights have no path frame: the Nmpc refuses them.
+  NmpcOptions unequal;
+  unequal.lateral_weight_factor = 2.0;
+  unequal.weight_y = 2.0;
+  EXPECT_THROW(Nmpc(model, unequal), std::invalid_argument);
 }
 
 TEST(Nmpc, SteeringAngleBoundIsSoftSoAnEstimateBeyondItStillSolves) {

@@ -93,6 +93,9 @@ TEST(Cli, TuneKeysAreCheckedAndAreTheOnesSearched) {
   EXPECT_EQ(integer.exit_code, 2) << integer.output;
   EXPECT_NE(integer.output.find("'nmpc.horizon' is not a real-valued key"), std::string::npos)
       << integer.output;
+  const Result zero = fieldtrack("tune --set speed_loop.gain=0 --keys speed_loop.gain");
+  EXPECT_EQ(zero.exit_code, 2) << zero.output;
+  EXPECT_NE(zero.output.find("'speed_loop.gain' is 0"), std::string::npos) << zero.output;
   const Result r = fieldtrack(
       "tune --set controller=nmpc --set duration_s=20 --seeds 1 --rounds 1 --keys "
       "nmpc.lateral_weight_factor");

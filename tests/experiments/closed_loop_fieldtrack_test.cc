@@ -93,9 +93,9 @@ std::vector<double> stripEstimateErrors(const RunResult& r) {
 // The error budget's floor on stack=fieldtrack: every error source removed, the wheel-speed
 // loop ideal (and so not compensated) and the sensors without noise. The wheel speed then sits
 // exactly at its 2 m/s bound while the tractor catches up with the reference in the first seconds;
-// a noise-free sensor holding one value is not a frozen one, so the run goes on to its end (the
-// supervisor watched the wheel-speed sensor and safe-stopped at 3.6 s while
-// `sensors.wheel_speed.noise=false` left its noise off).
+// a noise-free sensor holding one value is not a frozen one, so the run goes on to its end (a
+// supervisor that watches the wheel-speed sensor although `sensors.wheel_speed.noise=false` turns
+// its noise off safe-stops the run at 3.6 s).
 TEST(ClosedLoopFieldtrackTest, ASensorWithItsOwnNoiseOffIsNotTakenForFrozen) {
   const Scenario sc = scenario("fieldtrack", 1,
                                {{"duration_s", "20"},

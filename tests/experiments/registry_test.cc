@@ -99,7 +99,8 @@ TEST(Registry, TuneSearchesTheGainsTheControllerRegisters) {
   EXPECT_EQ(tunedKeys("pure_pursuit"),
             (std::vector<std::string>{"tracker.steer_gain_1ps", "tracker.progress_gain_1ps",
                                       "tracker.lookahead_m", "tracker.lookahead_gain_s"}));
-  // The NMPC's input weights against its position weights, x and y kept equal.
+  // The NMPC's input weights and its path frame's lateral factor against its position weights,
+  // x and y kept equal.
   EXPECT_EQ(tunedKeys("nmpc"), (std::vector<std::string>{"nmpc.weight_u1", "nmpc.weight_u2",
                                                          "nmpc.lateral_weight_factor"}));
   EXPECT_THROW(tunedKeys("no_such_controller"), std::exception);
