@@ -59,7 +59,9 @@ struct NmpcOptions {
   double soft_penalty = 1000.0;      ///< rho, exact-penalty weight of the slack [1/rad]
   double slack_weight = 1.0;         ///< w_s, keeps the QP strictly convex [1/rad^2]
   double levenberg_marquardt = 0.0;  ///< added to the condensed Hessian's diagonal [-]
-  int max_qp_iterations = 100;       ///< QP iteration cap [-]
+  /// QP iteration cap [-]. Each active bound is an iteration of about 0.6 us; at N = 30 the
+  /// catch-up at a run's start holds up to about 60 of them and takes up to 159 iterations.
+  int max_qp_iterations = 400;
   int max_failures = 15;             ///< failed samples in a row before the safe stop [-]
 };
 

@@ -16,7 +16,7 @@
 namespace ft {
 namespace {
 
-Scenario scenario(const std::string& stack, int seed,
+Scenario scenario(const std::string& stack, long long seed,
                   const std::vector<std::pair<std::string, std::string>>& set = {}) {
   Scenario sc = Scenario::defaults();
   sc.set("plant", "bullet", "test");
@@ -194,6 +194,23 @@ TEST(ClosedLoopFieldtrackTest, OnMudTheNmpcBeatsTunedPurePursuitOnTheStrips) {
       list(nmpc).c_str(), list(pursuit).c_str(), median(nmpc), median(pursuit), better);
   EXPECT_GE(better, 6);
   EXPECT_LE(median(nmpc), 0.8 * median(pursuit));
+}
+
+// At Ts 0.1 s with N = 30 the NMPC's QP at the start of a run, while the tractor catches up with
+// the reference against its bounds, takes more iterations than a limit of 100 allows (this mud
+// run: 4 failed QPs at 100, up to 121 iterations without a limit); the default limit holds it.
+TEST(ClosedLoopFieldtrackTest, AtTheFasterRateTheDefaultQpLimitHoldsTheCatchUpAtTheStart) {
+  const RunResult r = runScenario(scenario("fieldtrack", 3665167895775976LL,
+                                           {{"soil", "mud"},
+                                            {"vehicle.four_wheel_drive", "true"},
+                                            {"sample.period_s", "0.1"},
+                                            {"nmpc.horizon", "30"}}));
+  int most = 0;
+  for (const SampleRecord& s : r.recorder.samples())
+    most = std::max(most, s.controller.qp_iterations);
+  std::printf("largest QP iterations %d, QP failures %d\n", most, r.health.qp_failures);
+  EXPECT_GT(most, 100);
+  EXPECT_EQ(r.health.qp_failures, 0) << r.health.verdict;
 }
 
 // The cross slope (terrain.slope = 0.10, strips on the contour, seed 3): the paper's estimate

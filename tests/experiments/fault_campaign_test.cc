@@ -73,7 +73,7 @@ TEST(FaultCampaign, TheLoopsContractHoldsAndFaultedRunsReplay) {
     const fs::path run = dir / "runs" / std::to_string(k);
     const auto sc = readJson(run / "summary.json")["scenario"];
     if (sc["start"]["lateral_offset_m"].get<double>() != 2.0 ||
-        sc["nmpc"]["max_qp_iterations"].get<long>() != 100 ||
+        sc["nmpc"]["max_qp_iterations"].get<long>() != 400 ||
         sc["sensors"]["steer_angle"]["bias_rad"].get<double>() != 0.0 ||
         sc["sensors"]["wheel_speed"]["bias_mps"].get<double>() != 0.0)
       continue;
