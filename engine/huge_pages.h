@@ -3,8 +3,9 @@
 // megabyte up it asks the kernel for transparent huge pages (madvise), so that first touching the
 // buffer faults in 2 MB pages instead of 4 kB ones. On the 2-core virtual machine this project is
 // measured on, a page fault costs about 4 us of system time, and the terrain's two large buffers
-// (its sums before scaling and its height grid) are about 1400 small pages. Smaller buffers, and systems without madvise, get ordinary memory. The
-// contents are as with std::allocator: only where the memory comes from differs.
+// (its sums before scaling and its height grid) are about 1400 small pages. Smaller buffers, and
+// systems without madvise, get ordinary memory. The contents are as with std::allocator: only
+// where the memory comes from differs.
 
 #include <cstddef>
 #include <cstdlib>
