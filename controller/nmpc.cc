@@ -66,6 +66,7 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
     qp_.A(2 * (i - 1), n - 1) = -1.0;
     qp_.A(2 * (i - 1) + 1, n - 1) = 1.0;
   }
+  a_rows_ = ocp::DenseQpSolver::analyzeRows(qp_.A);  // A never changes
 }
 
 Eigen::Matrix2d Nmpc::positionRows(int i) const {
@@ -94,6 +95,7 @@ void Nmpc::setPositionRows() {
 }
 
 void Nmpc::initialize(const AugVec& z0, double u1_guess_mps) {
+  expansion_pending_ = false;
   z_[0] = z0;
   for (int i = 0; i < N_; ++i) {
     u_[i] = ControlVec(u1_guess_mps, 0.0);
@@ -122,7 +124,31 @@ void Nmpc::linearize(bool extend) {
   cond_.condense(true, false);
 }
 
+double Nmpc::expansionRow(int i, int r) const {
+  // G_i is zero past column uColumn(i); a zero column would add a zero product.
+  const auto& G = cond_.G(i);
+  const int cols = cond_.uColumn(i);
+  double s = 0.0;
+  for (int c = 0; c < cols; ++c) s = G(r, c) * w_(c) + s;
+  return s;
+}
+
+void Nmpc::expandStates() {
+  if (!expansion_pending_) return;
+  expansion_pending_ = false;
+  for (int i = 1; i <= N_; ++i) {
+    // expansionRow() for all six rows at once: each row's sum in the same order.
+    const auto& G = cond_.G(i);
+    const int cols = cond_.uColumn(i);
+    AugVec s = AugVec::Zero();
+    for (int c = 0; c < cols; ++c) s = G.col(c) * w_(c) + s;
+    z_[i] = z_[i] + s;
+    z_[i] += cond_.e(i);
+  }
+}
+
 void Nmpc::prepare(bool shift) {
+  expandStates();
   if (shift) {
     for (int i = 0; i < N_; ++i) z_[i] = z_[i + 1];
     for (int i = 0; i + 1 < N_; ++i) u_[i] = u_[i + 1];
@@ -175,7 +201,8 @@ bool Nmpc::solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w) {
     qp_.lbA(2 * (i - 1) + 1) = -dmax - d;
     qp_.ubA(2 * (i - 1) + 1) = kInf;
   }
-  const ocp::QpStatus status = qp_solver_.solve(qp_.g, qp_.lb, qp_.ub, qp_.A, qp_.lbA, qp_.ubA);
+  const ocp::QpStatus status =
+      qp_solver_.solve(qp_.g, qp_.lb, qp_.ub, qp_.A, qp_.lbA, qp_.ubA, &a_rows_);
   stats_.qp_status = status;
   stats_.qp_iterations = qp_solver_.stats().iterations;
   stats_.active_constraints = qp_solver_.stats().active_constraints;
@@ -204,12 +231,17 @@ Command Nmpc::feedback(const AugVec& z0, double u1_hat_mps) {
     stats_.consecutive_failures = 0;
     stats_.step_norm = w_.norm();
     for (int i = 0; i < N_; ++i) u_[i] += w_.segment<kNu>(kNz + kNu * i);
-    // The Gauss–Newton expansion step: the states follow the linearized dynamics.
-    for (int i = 0; i <= N_; ++i) {
-      z_[i].noalias() += cond_.G(i) * w_;
-      z_[i] += cond_.e(i);
-    }
+    // The Gauss–Newton expansion step (the states follow the linearized dynamics) waits for the
+    // next preparation, which is the first to read the states; only the plan's steering angles
+    // are needed now, for its health.
     z_[0] = z0;
+    expansion_pending_ = true;
+    double max_delta = 0.0;
+    for (int i = 1; i <= N_; ++i) {
+      const double delta = (z_[i](Ix::delta) + expansionRow(i, Ix::delta)) + cond_.e(i)(Ix::delta);
+      max_delta = std::max(max_delta, std::abs(delta));
+    }
+    stats_.plan_max_abs_delta_rad = max_delta;
     u1_hat_prep_ = u1_hat_mps;
   } else {
     stats_.fallback = true;
@@ -218,6 +250,11 @@ Command Nmpc::feedback(const AugVec& z0, double u1_hat_mps) {
       stats_.safe_stop = true;
       return Command{0.0, 0.0, true};
     }
+  }
+  if (!ok) {
+    double max_delta = 0.0;
+    for (int i = 1; i <= N_; ++i) max_delta = std::max(max_delta, std::abs(z_[i](Ix::delta)));
+    stats_.plan_max_abs_delta_rad = max_delta;
   }
   // u_[0] is the new plan's first control, or the shifted previous plan's on failure.
   Command cmd;
@@ -257,6 +294,7 @@ double Nmpc::simulatedCost(const AugVec& z0, double u1_hat_mps,
 int Nmpc::solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterations, double tol) {
   u1_hat_prep_ = u1_hat_mps;
   stats_.safe_stop = false;
+  expansion_pending_ = false;  // the rollout below sets the states
   std::vector<ControlVec> trial(u_);
   auto rollout = [&](const std::vector<ControlVec>& u) {
     z_[0] = z0;

@@ -62,7 +62,7 @@ struct NmpcOptions {
   /// QP iteration cap [-]. Each active bound is an iteration of about 0.6 us; at N = 30 the
   /// catch-up at a run's start holds up to about 60 of them and takes up to 159 iterations.
   int max_qp_iterations = 400;
-  int max_failures = 15;             ///< failed samples in a row before the safe stop [-]
+  int max_failures = 15;  ///< failed samples in a row before the safe stop [-]
 };
 
 /// Solver health of the last feedback phase.
@@ -75,6 +75,9 @@ struct NmpcStats {
   bool fallback = false;   ///< the shifted previous plan was applied
   int consecutive_failures = 0;
   bool safe_stop = false;  ///< the controller has stopped the tractor for good
+  /// Largest |delta_i|, i = 1..N, of the plan after the last feedback (the new plan's, or on a
+  /// failure the shifted previous one's).
+  double plan_max_abs_delta_rad = 0.0;
 };
 
 /// The QP of the last feedback phase, kept so tests can check its optimality conditions.
@@ -112,9 +115,14 @@ class Nmpc {
   Command feedback(const AugVec& z0, double u1_hat_mps);
 
   const NmpcStats& stats() const { return stats_; }
-  /// Planned controls u_0..u_{N-1} and states z_0..z_N after the last feedback.
+  /// Planned controls u_0..u_{N-1} and states z_0..z_N after the last feedback. The feedback
+  /// phase leaves the states' Gauss–Newton expansion to the next preparation (it is not needed
+  /// for the command); states() applies it first if it is still pending.
   const std::vector<ControlVec>& controls() const { return u_; }
-  const std::vector<AugVec>& states() const { return z_; }
+  const std::vector<AugVec>& states() {
+    expandStates();
+    return z_;
+  }
   const NmpcQp& lastQp() const { return qp_; }
   /// The QP solver of the last feedback (primal and dual solution).
   const ocp::DenseQpSolver& qpSolver() const { return qp_solver_; }
@@ -138,6 +146,11 @@ class Nmpc {
   Eigen::Matrix2d positionRows(int i) const;
   // positionRows(i) written into the condensing's state rows.
   void setPositionRows();
+  // Row r of the Gauss–Newton expansion G_i w of node i's state over G_i's nonzero columns, in
+  // column order: the order of the dense product it replaces (the same bits).
+  double expansionRow(int i, int r) const;
+  // Applies a pending expansion z_i += G_i w + e_i, i = 1..N, of the last successful feedback.
+  void expandStates();
 
   KinematicModel model_;
   NmpcOptions options_;
@@ -152,12 +165,14 @@ class Nmpc {
   std::vector<ControlVec> u_;  // solution / guess controls u_0..u_{N-1}
   double u1_hat_prep_ = 0.0;   // speed reference the preparation linearized with
   bool prepared_ = false;
+  bool expansion_pending_ = false;  // z_1..z_N still await the last feedback's expansion
 
   // Preparation products used by the feedback phase.
   Eigen::VectorXd dg_du1hat_;   // d g_u / d u1_hat (NU N)
   Eigen::VectorXd delta_base_;  // zbar_i^delta + e_i^delta, i = 1..N
   Eigen::MatrixXd delta_z0_;    // d delta_i / d z0 (N x NZ)
   Eigen::VectorXd w_;           // condensed step (NZ + NU N)
+  ocp::QpRowData a_rows_;       // analysis of the QP's steering-angle rows, which are constant
 
   NmpcQp qp_;
   NmpcStats stats_;

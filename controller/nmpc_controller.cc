@@ -85,11 +85,9 @@ Command NmpcController::feedback(const Estimate& estimate, double t_s) {
   health_.fallback = s.fallback;
   health_.safe_stop = s.safe_stop;
   health_.slack_rad = s.slack_rad;
-  double max_delta = 0.0, max_u2 = 0.0;
-  for (int i = 1; i <= nmpc_.horizon(); ++i)
-    max_delta = std::max(max_delta, std::abs(nmpc_.states()[i](Ix::delta)));
+  double max_u2 = 0.0;
   for (const ControlVec& u : nmpc_.controls()) max_u2 = std::max(max_u2, std::abs(u(Ix::u2)));
-  health_.plan_max_abs_delta_rad = max_delta;
+  health_.plan_max_abs_delta_rad = s.plan_max_abs_delta_rad;
   health_.plan_max_abs_u2_radps = max_u2;
   return cmd;
 }

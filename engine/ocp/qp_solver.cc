@@ -188,40 +188,51 @@ QpStatus DenseQpSolver::finish(QpStatus status) {
 // reassociating any sum); the zeros of the other triangle are stored, so a group of four columns
 // simply covers the rows where any of them is nonzero: rows j.. n-1 of a lower-triangular factor,
 // rows 0 .. j+3 of an upper-triangular one.
+//
+// v may be known to be zero before entry `first` (the normal of a bound, projected onto an empty
+// active set, is zero above the bound's row): the groups of four columns before the one holding
+// `first` are then skipped. With M finite they would add zero products to sums that start at +0,
+// which leaves every sum's bits as they are, and the groups keep their boundaries.
 namespace {
 
-template <bool kLower>
-void triangularTimes(const Eigen::MatrixXd& M, int n, const double* v, double* out) {
+template <bool kLower, bool kFromFirst>
+void triangularTimes(const Eigen::MatrixXd& M, int n, const double* v, double* out, int first) {
   const std::ptrdiff_t ld = M.rows();
   const double* J = M.data();
   double* __restrict y = out;
   for (int i = 0; i < n; ++i) y[i] = 0.0;
-  int j = 0;
+  int j = kFromFirst ? first / 4 * 4 : 0;  // a separate loop for the dense products
   for (; j + 4 <= n; j += 4) {
     const double* __restrict c0 = J + j * ld;
     const double* __restrict c1 = c0 + ld;
     const double* __restrict c2 = c1 + ld;
     const double* __restrict c3 = c2 + ld;
     const double v0 = v[j], v1 = v[j + 1], v2 = v[j + 2], v3 = v[j + 3];
-    const int first = kLower ? j : 0, end = kLower ? n : j + 4;
-    for (int i = first; i < end; ++i) y[i] += v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
+    const int first_row = kLower ? j : 0, end = kLower ? n : j + 4;
+    for (int i = first_row; i < end; ++i) {
+      y[i] += v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
+    }
   }
   for (; j < n; ++j) {
     const double* __restrict c = J + j * ld;
     const double vj = v[j];
-    const int first = kLower ? j : 0, end = kLower ? n : j + 1;
-    for (int i = first; i < end; ++i) y[i] += vj * c[i];
+    const int first_row = kLower ? j : 0, end = kLower ? n : j + 1;
+    for (int i = first_row; i < end; ++i) y[i] += vj * c[i];
   }
 }
 
 }  // namespace
 
 void DenseQpSolver::lowerTimes(int n, const double* v, double* out) const {
-  triangularTimes<true>(J0t_, n, v, out);
+  triangularTimes<true, false>(J0t_, n, v, out, 0);
 }
 
-void DenseQpSolver::upperTimes(int n, const double* v, double* out) const {
-  triangularTimes<false>(J0_, n, v, out);
+void DenseQpSolver::upperTimes(int n, const double* v, double* out, int first) const {
+  if (first >= 4) {
+    triangularTimes<false, true>(J0_, n, v, out, first);
+  } else {
+    triangularTimes<false, false>(J0_, n, v, out, 0);
+  }
 }
 
 double DenseQpSolver::constraintValue(int c, const Eigen::Ref<const Eigen::MatrixXd>& A) const {
@@ -264,15 +275,67 @@ double DenseQpSolver::project() {
   return w.norm();
 }
 
+namespace {
+
+// Row norms of A, column by column over contiguous memory (the same sums as one row at a time).
+template <class Out>
+void rowNormsInto(const Eigen::Ref<const Eigen::MatrixXd>& A, Out&& sq) {
+  if (A.cols() == 0) {
+    sq.setZero();
+    return;
+  }
+  sq = A.col(0).cwiseAbs2();
+  for (Eigen::Index j = 1; j < A.cols(); ++j) sq += A.col(j).cwiseAbs2();
+  sq = sq.cwiseSqrt();
+}
+
+}  // namespace
+
+QpRowData DenseQpSolver::analyzeRows(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  QpRowData d;
+  d.norms.resize(A.rows());
+  rowNormsInto(A, d.norms);
+  const int m = static_cast<int>(A.rows());
+  for (Eigen::Index j = 0; j < A.cols(); ++j) {
+    int begin = 0, end = m;
+    while (begin < m && A(begin, j) == 0.0) ++begin;
+    while (end > begin && A(end - 1, j) == 0.0) --end;
+    d.row_begin.push_back(begin);
+    d.row_end.push_back(end);
+  }
+  return d;
+}
+
+void DenseQpSolver::multiplyA(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  const int m = m_;
+  if (m == 0) return;
+  if (!rows_) {
+    ax_.head(m).noalias() = A * x_.head(n_);
+    return;
+  }
+  // Column by column, each row's sum from the left as Eigen's matrix-vector product takes it
+  // (a_i0 x_0 + a_i1 x_1 + ... from +0); the zeros skipped would add zero products, which leave
+  // a sum that starts at +0 as it is.
+  ax_.head(m).setZero();
+  for (int j = 0; j < n_; ++j) {
+    const int begin = rows_->row_begin[j];
+    const int count = rows_->row_end[j] - begin;
+    if (count > 0) ax_.segment(begin, count) += x_(j) * A.col(j).segment(begin, count);
+  }
+}
+
 double DenseQpSolver::rowNorm(int i, const Eigen::Ref<const Eigen::MatrixXd>& A) {
-  if (row_norm_(i) < 0.0) row_norm_(i) = A.row(i).norm();
+  // The first norm a solve needs computes every row's: a violated row is rarely alone (the
+  // NMPC's first step violates all its steering rows), and by columns the sums run over
+  // contiguous memory.
+  if (row_norm_(i) < 0.0) rowNormsInto(A, row_norm_.head(m_));
   return row_norm_(i);
 }
 
 int DenseQpSolver::mostViolated(const Eigen::Ref<const Eigen::MatrixXd>& A, int* sign) {
   const int n = n_;
   const int m = m_;
-  if (!ax_current_ && m > 0) ax_.head(m).noalias() = A * x_.head(n);
+  if (!ax_current_) multiplyA(A);
   ax_current_ = true;
   double x_norm = -1.0;
   int best = -1;
@@ -402,7 +465,8 @@ QpStatus DenseQpSolver::addConstraint(int c, int sign, const Eigen::Ref<const Ei
       t = full_step ? t2 : t1;
       // Primal step along z = J2 J2' n = J0 w.
       auto z = z_.head(n);
-      upperTimes(n, w_.data(), z_.data());
+      // w = b while nothing is active, and b of a bound is zero above the bound's row.
+      upperTimes(n, w_.data(), z_.data(), q == 0 && c < n ? c : 0);
       x_.head(n) += t * z;
       ax_current_ = false;
     }
@@ -433,15 +497,18 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
                               const Eigen::Ref<const Eigen::VectorXd>& ub,
                               const Eigen::Ref<const Eigen::MatrixXd>& A,
                               const Eigen::Ref<const Eigen::VectorXd>& lbA,
-                              const Eigen::Ref<const Eigen::VectorXd>& ubA) {
+                              const Eigen::Ref<const Eigen::VectorXd>& ubA, const QpRowData* rows) {
   q_ = 0;
+  rows_ = nullptr;
   stats_ = QpStats{QpStatus::kOptimal, 0, 0};
   const int m = static_cast<int>(A.rows());
   m_ = m <= max_m_ ? m : 0;
   if (!factorized_) return fail(QpStatus::kNotFactorized);
   const int n = n_;
   if (g.size() != n || lb.size() != n || ub.size() != n || m > max_m_ || lbA.size() != m ||
-      ubA.size() != m || (m > 0 && A.cols() != n)) {
+      ubA.size() != m || (m > 0 && A.cols() != n) ||
+      (rows && (rows->norms.size() != m || static_cast<int>(rows->row_begin.size()) != n ||
+                static_cast<int>(rows->row_end.size()) != n))) {
     return fail(QpStatus::kInvalidDimensions);
   }
 
@@ -459,8 +526,13 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   }
   if (nan_bound) return fail(QpStatus::kNonFinite);
 
-  // Row norms only where needed (violated rows, rows being added).
-  row_norm_.head(m).setConstant(-1.0);
+  // Row norms: the caller's, or computed when first needed (violated rows, rows being added).
+  rows_ = rows;
+  if (rows) {
+    row_norm_.head(m) = rows->norms;
+  } else {
+    row_norm_.head(m).setConstant(-1.0);
+  }
 
   // Unconstrained minimum x0 = -J0 (J0' g), two triangular products: their residual H x0 + g is
   // about sqrt(cond(H)) times smaller than that of a product with an explicit H^{-1}. A NaN or
@@ -470,7 +542,7 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   work_.head(n) = -work_.head(n);
   upperTimes(n, work_.data(), x_.data());
   auto x = x_.head(n);
-  if (m > 0) ax_.head(m).noalias() = A * x;
+  multiplyA(A);
   ax_current_ = true;
   if (!x.allFinite() || !ax_.head(m).allFinite()) return fail(QpStatus::kNonFinite);
   if (empty_range) return fail(QpStatus::kInfeasible);

@@ -40,12 +40,13 @@
 // below zero are clamped.
 //
 // Costs per iteration (n variables, q active): b is a row of J0 for a bound (O(n)), a triangular
-// product for a row (O(n^2 / 2)); the projection O(2 n q) to O(4 n q); z O(n^2 / 2); a drop at
-// position k O(6 n (q - k)); choosing the next constraint O(m n) for A x. J0 is stored together
-// with its transpose so that both triangular products run over contiguous columns. No memory is
-// allocated in factorize() or solve(): all workspace is sized in the constructor for
-// n <= max_n, m <= max_m. Arguments that are not plain column-major Eigen objects or blocks of
-// them are copied by Eigen::Ref at the call site.
+// product for a row (O(n^2 / 2)); the projection O(2 n q) to O(4 n q); z O(n^2 / 2) (O(n (n - c))
+// for bound c added to an empty active set); a drop at position k O(6 n (q - k)); choosing the
+// next constraint O(m n) for A x, or O(nonzeros of A) with the caller's QpRowData. J0 is stored
+// together with its transpose so that both triangular products run over contiguous columns. No
+// memory is allocated in factorize() or solve(): all workspace is sized in the constructor for n <=
+// max_n, m <= max_m. Arguments that are not plain column-major Eigen objects or blocks of them are
+// copied by Eigen::Ref at the call site.
 
 #include <Eigen/Core>
 
@@ -96,6 +97,15 @@ struct QpStats {
   int active_constraints = 0;  ///< size of the final active set (bounds plus rows)
 };
 
+/// What solve() can take from a caller whose constraint matrix A stays the same from solve to
+/// solve, computed once by DenseQpSolver::analyzeRows(A): the norms of A's rows and, for every
+/// column, the range of rows where it is nonzero, so that the products with A skip its zeros.
+struct QpRowData {
+  Eigen::VectorXd norms;       ///< ||a_i||_2, as rowNorms() computes them
+  std::vector<int> row_begin;  ///< per column j: A(i, j) == 0 outside [row_begin[j], row_end[j])
+  std::vector<int> row_end;
+};
+
 /// Goldfarb–Idnani dual active-set solver for small dense strictly convex QPs; see the file
 /// comment for the problem and the method. Workspace is allocated once, in the constructor.
 class DenseQpSolver {
@@ -114,12 +124,18 @@ class DenseQpSolver {
   /// Allocation-free. On kOptimal x(), y_bounds(), y_general() hold the solution; on kInfeasible
   /// and kIterationLimit they hold the last (dual feasible, primal infeasible) iterate; on input
   /// errors they are zero.
+  /// `rows`, when given, is analyzeRows() of this very A (the caller's promise): the solver then
+  /// skips A's zeros in its products A x and takes the row norms from it. The results are the
+  /// same bits with or without it.
   QpStatus solve(const Eigen::Ref<const Eigen::VectorXd>& g,
                  const Eigen::Ref<const Eigen::VectorXd>& lb,
                  const Eigen::Ref<const Eigen::VectorXd>& ub,
                  const Eigen::Ref<const Eigen::MatrixXd>& A,
                  const Eigen::Ref<const Eigen::VectorXd>& lbA,
-                 const Eigen::Ref<const Eigen::VectorXd>& ubA);
+                 const Eigen::Ref<const Eigen::VectorXd>& ubA, const QpRowData* rows = nullptr);
+
+  /// The row data of A for solve(). Allocates; call it once, outside the real-time phases.
+  static QpRowData analyzeRows(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
   /// Primal solution, size n.
   Eigen::Ref<const Eigen::VectorXd> x() const { return x_.head(n_); }
@@ -150,15 +166,19 @@ class DenseQpSolver {
   // Ends a solve() on an input error: zero x and multipliers.
   QpStatus fail(QpStatus status);
   // out = J0' v and out = J0 v for n-vectors (triangular, O(n^2 / 2)); out must not alias v.
+  // upperTimes may be told that v is zero before entry `first`.
   void lowerTimes(int n, const double* v, double* out) const;
-  void upperTimes(int n, const double* v, double* out) const;
+  void upperTimes(int n, const double* v, double* out, int first = 0) const;
+  // ax_ = A x, over the nonzero ranges of rows_ when the caller gave them.
+  void multiplyA(const Eigen::Ref<const Eigen::MatrixXd>& A);
   // Value a' x of constraint c (c < n: bound c, else row c - n) at the current x.
   double constraintValue(int c, const Eigen::Ref<const Eigen::MatrixXd>& A) const;
   // b = J0' n for the normal n = sign * a_c; returns ||n||_2.
   double loadNormal(int c, int sign, const Eigen::Ref<const Eigen::MatrixXd>& A);
   // Splits b into d1 = Q1' b and w = b - Q1 d1 (orthogonal to Q1); returns ||w|| = ||d2||.
   double project();
-  // ||a_i||_2 of row i, computed on first use in a solve.
+  // ||a_i||_2 of row i: the caller's (QpRowData), or every row's computed at the first use in
+  // a solve.
   double rowNorm(int i, const Eigen::Ref<const Eigen::MatrixXd>& A);
   // Most violated inactive inequality, or -1 when x is feasible to primal_tolerance.
   int mostViolated(const Eigen::Ref<const Eigen::MatrixXd>& A, int* sign);
@@ -198,10 +218,11 @@ class DenseQpSolver {
   Eigen::VectorXd work_;    // solve(): J0' g, then reprojection coefficients
   Eigen::VectorXd rot_c_;   // cosines and sines of a drop's Givens rotations
   Eigen::VectorXd rot_s_;
-  Eigen::VectorXd ax_;        // A x
-  Eigen::VectorXd row_norm_;  // ||a_i||_2 of the rows of A, -1 until needed
-  Eigen::VectorXd lower_;     // lb then lbA of the current solve
-  Eigen::VectorXd upper_;     // ub then ubA of the current solve
+  Eigen::VectorXd ax_;               // A x
+  Eigen::VectorXd row_norm_;         // ||a_i||_2 of the rows of A, -1 until needed
+  const QpRowData* rows_ = nullptr;  // the caller's analysis of A, for the current solve
+  Eigen::VectorXd lower_;            // lb then lbA of the current solve
+  Eigen::VectorXd upper_;            // ub then ubA of the current solve
   Eigen::VectorXd y_bounds_;
   Eigen::VectorXd y_general_;
 

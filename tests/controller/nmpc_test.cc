@@ -154,6 +154,49 @@ TEST(Nmpc, BoundsHoldInEveryPlanFromAFarStart) {
   EXPECT_NEAR(z(Ix::y), 0.0, 0.05);  // it got there
 }
 
+TEST(Nmpc, ThePlanIsTheSameWhetherItsStatesAreReadBeforeTheNextPreparationOrNot) {
+  // The feedback phase leaves the states' expansion to the next preparation; reading the states
+  // in between applies it early. Either way the next samples must be the same bits, and the
+  // plan's steering angles that the feedback reports for the health must be the states' own.
+  const KinematicModel model;
+  const NmpcOptions o;
+  Nmpc read(model, o), unread(model, o);
+  const Nmpc::Integrator F(model, 0.2, 1);
+  AugVec z = augment(StateVec(0, 3.0, 0.8, 0), ParamVec(0.9, 0.8));  // far: bounds active
+  for (Nmpc* n : {&read, &unread}) {
+    n->initialize(z, 1.5);
+    straightReferences(*n, 0);
+    n->prepare(false);
+  }
+  double largest_delta = 0.0;
+  int active = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Command a = read.feedback(z, 1.5);
+    const Command b = unread.feedback(z, 1.5);
+    ASSERT_EQ(read.stats().qp_status, ocp::QpStatus::kOptimal) << k;
+    ASSERT_EQ(a.u1_mps, b.u1_mps) << k;
+    ASSERT_EQ(a.u2_radps, b.u2_radps) << k;
+    active += read.stats().active_constraints > 1;
+    double max_delta = 0.0;
+    for (int i = 1; i <= read.horizon(); ++i) {
+      max_delta = std::max(max_delta, std::abs(read.states()[i](Ix::delta)));
+    }
+    ASSERT_EQ(read.stats().plan_max_abs_delta_rad, max_delta) << k;
+    ASSERT_EQ(unread.stats().plan_max_abs_delta_rad, max_delta) << k;
+    largest_delta = std::max(largest_delta, max_delta);
+    z = F.integrate(z, ControlVec(a.u1_mps, a.u2_radps));
+    for (Nmpc* n : {&read, &unread}) {
+      straightReferences(*n, 0.2 * (k + 1));
+      n->prepare(true);
+    }
+  }
+  for (int i = 0; i <= read.horizon(); ++i) {
+    for (int r = 0; r < kNz; ++r) ASSERT_EQ(read.states()[i](r), unread.states()[i](r)) << i;
+  }
+  EXPECT_GT(largest_delta, 0.1);  // the plan did steer
+  EXPECT_GT(active, 0);           // and some QPs had more than the slack active
+}
+
 TEST(Nmpc, FailedSampleAppliesTheShiftedPlanAndRepeatedFailuresStopSafely) {
   const KinematicModel model;
   NmpcOptions o;

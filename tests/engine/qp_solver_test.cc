@@ -373,6 +373,98 @@ TEST(DenseQpSolver, TheAvx2KernelsGiveTheBaselineKernelsBits) {
   EXPECT_GT(compared, 50);
 }
 
+/// One row over two variables in a box, for the row data's shape check.
+struct BoxProblemForRows {
+  Eigen::MatrixXd H = Eigen::MatrixXd::Identity(2, 2);
+  Eigen::VectorXd g = Eigen::Vector2d(-3.0, 1.0);
+  Eigen::VectorXd lb = Eigen::VectorXd::Constant(2, -1.0);
+  Eigen::VectorXd ub = Eigen::VectorXd::Constant(2, 1.0);
+  Eigen::MatrixXd A = Eigen::RowVector2d(1.0, 1.0);
+  Eigen::VectorXd lbA = Eigen::VectorXd::Constant(1, -0.5);
+  Eigen::VectorXd ubA = Eigen::VectorXd::Constant(1, 0.5);
+};
+
+TEST(DenseQpSolver, AnalyzeRowsFindsEachColumnsNonzeroRowsAndTheRowNorms) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4, 3);
+  A(1, 0) = 3.0;
+  A(3, 0) = -4.0;  // rows 1..3, a zero between
+  A(0, 2) = 2.0;   // column 1 is zero
+  const QpRowData d = DenseQpSolver::analyzeRows(A);
+  ASSERT_EQ(d.row_begin.size(), 3u);
+  ASSERT_EQ(d.row_end.size(), 3u);
+  EXPECT_EQ(d.row_begin[0], 1);
+  EXPECT_EQ(d.row_end[0], 4);
+  EXPECT_EQ(d.row_begin[1], d.row_end[1]);
+  EXPECT_EQ(d.row_begin[2], 0);
+  EXPECT_EQ(d.row_end[2], 1);
+  ASSERT_EQ(d.norms.size(), 4);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(d.norms(i), A.row(i).norm()) << "row " << i;
+}
+
+TEST(DenseQpSolver, TheRowDataOfAConstantMatrixGivesTheBitsOfTheSolveWithoutIt) {
+  // Random problems whose rows have zeros the products may skip: zero columns, leading and
+  // trailing zeros in a column, zeros inside a column's range, and rows of the NMPC's shape.
+  // With the row data the solver must take the same steps to the same bits.
+  DenseQpSolver with(kMaxN, kMaxM, randomSetOptions()), without(kMaxN, kMaxM, randomSetOptions());
+  int compared = 0, with_rows_active = 0;
+  for (int i = 0; i < 400; ++i) {
+    RandomStream rng(kSeed, "qp/rowdata/" + std::to_string(i));
+    const int n = 1 + i % 32;
+    QpProblem p = makeRandomSmallQp(rng, n, 1 + static_cast<int>(rng.next() % 12));
+    for (int j = 0; j < n; ++j) {
+      const double kind = rng.uniform();
+      const int m = p.m();
+      const int begin = static_cast<int>(rng.next() % (m + 1));
+      const int end = begin + static_cast<int>(rng.next() % (m - begin + 1));
+      for (int r = 0; r < m; ++r) {
+        if (kind < 0.2 || (kind < 0.7 && (r < begin || r >= end)) || rng.uniform() < 0.1) {
+          p.A(r, j) = rng.uniform() < 0.5 ? 0.0 : -0.0;
+        }
+      }
+    }
+    const QpRowData rows = DenseQpSolver::analyzeRows(p.A);
+    const QpStatus a = with.factorize(p.H), b = without.factorize(p.H);
+    ASSERT_EQ(a, b);
+    if (a != QpStatus::kOptimal) continue;
+    const QpStatus sa = with.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA, &rows);
+    const QpStatus sb = without.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA);
+    ASSERT_EQ(sa, sb) << "problem " << i << ": " << p.describe();
+    ASSERT_EQ(with.stats().iterations, without.stats().iterations) << "problem " << i;
+    ++compared;
+    for (int j = 0; j < n; ++j) {
+      ASSERT_EQ(with.x()(j), without.x()(j)) << "problem " << i << ", x(" << j << ")";
+      ASSERT_EQ(with.y_bounds()(j), without.y_bounds()(j)) << "problem " << i;
+    }
+    for (int r = 0; r < p.m(); ++r) {
+      ASSERT_EQ(with.y_general()(r), without.y_general()(r)) << "problem " << i << ", row " << r;
+      with_rows_active += with.activeSide(n + r) != 0;
+    }
+  }
+  for (int active = 0; active <= 6; ++active) {
+    RandomStream rng(kSeed, "qp/rowdata/nmpc/" + std::to_string(active));
+    const QpProblem p = testing::makeNmpcLikeProblem(rng, active / 2, active - active / 2);
+    const QpRowData rows = DenseQpSolver::analyzeRows(p.A);
+    ASSERT_EQ(with.factorize(p.H), QpStatus::kOptimal);
+    ASSERT_EQ(without.factorize(p.H), QpStatus::kOptimal);
+    ASSERT_EQ(with.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA, &rows), QpStatus::kOptimal);
+    ASSERT_EQ(without.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA), QpStatus::kOptimal);
+    for (int j = 0; j < p.n(); ++j) ASSERT_EQ(with.x()(j), without.x()(j)) << active << ", " << j;
+    ++compared;
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(with_rows_active, 50);  // the rows did take part
+}
+
+TEST(DenseQpSolver, RowDataOfAnotherShapeIsRefused) {
+  BoxProblemForRows p;
+  DenseQpSolver solver(4, 4);
+  ASSERT_EQ(solver.factorize(p.H), QpStatus::kOptimal);
+  const QpRowData wrong = DenseQpSolver::analyzeRows(Eigen::MatrixXd::Ones(2, 2));
+  EXPECT_EQ(solver.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA, &wrong), QpStatus::kInvalidDimensions);
+  const QpRowData right = DenseQpSolver::analyzeRows(p.A);
+  EXPECT_EQ(solver.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA, &right), QpStatus::kOptimal);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Infeasibility, non-convexity, non-finite input, the iteration cap, dimensions.
 
@@ -688,6 +780,7 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
   RandomStream rng(kSeed, "qp/alloc");
   const QpProblem nmpc = testing::makeNmpcLikeProblem(rng, 2, 2);
   const QpProblem mhe = testing::makeMheLikeProblem(rng, 4);
+  const QpRowData nmpc_rows = DenseQpSolver::analyzeRows(nmpc.A);
   BoxProblem infeasible;
   infeasible.A = Eigen::RowVector2d(1.0, 1.0);
   infeasible.lbA = Eigen::VectorXd::Constant(1, 2.5);
@@ -704,6 +797,9 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
     s[0] = solveProblem(solver, with_drops);
     iterations = solver.stats().iterations;
     s[1] = solveProblem(solver, nmpc);
+    if (s[1] == QpStatus::kOptimal) {
+      s[1] = solver.solve(nmpc.g, nmpc.lb, nmpc.ub, nmpc.A, nmpc.lbA, nmpc.ubA, &nmpc_rows);
+    }
     s[2] = solveProblem(solver, mhe);
     s[3] = infeasible.solve(solver);
     allocations = counter.stop();
