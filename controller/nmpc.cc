@@ -126,10 +126,10 @@ void Nmpc::linearize(bool extend) {
 
 double Nmpc::expansionRow(int i, int r) const {
   // G_i is zero past column uColumn(i); a zero column would add a zero product.
-  const auto& G = cond_.G(i);
+  const double* G = cond_.G(i).data();
   const int cols = cond_.uColumn(i);
   double s = 0.0;
-  for (int c = 0; c < cols; ++c) s = G(r, c) * w_(c) + s;
+  for (int c = 0; c < cols; ++c) s = G[kNz * c + r] * w_(c) + s;
   return s;
 }
 
@@ -137,12 +137,16 @@ void Nmpc::expandStates() {
   if (!expansion_pending_) return;
   expansion_pending_ = false;
   for (int i = 1; i <= N_; ++i) {
-    // expansionRow() for all six rows at once: each row's sum in the same order.
-    const auto& G = cond_.G(i);
+    // expansionRow() for the six rows at once, each row's sum written as the same expression,
+    // so that a compiler that contracts it into fused multiply-adds does so in both.
+    const double* G = cond_.G(i).data();
     const int cols = cond_.uColumn(i);
-    AugVec s = AugVec::Zero();
-    for (int c = 0; c < cols; ++c) s = G.col(c) * w_(c) + s;
-    z_[i] = z_[i] + s;
+    double s[kNz] = {};
+    for (int c = 0; c < cols; ++c) {
+      const double wc = w_(c);
+      for (int r = 0; r < kNz; ++r) s[r] = G[kNz * c + r] * wc + s[r];
+    }
+    for (int r = 0; r < kNz; ++r) z_[i](r) = z_[i](r) + s[r];
     z_[i] += cond_.e(i);
   }
 }
@@ -216,7 +220,14 @@ bool Nmpc::solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w) {
 }
 
 Command Nmpc::feedback(const AugVec& z0, double u1_hat_mps) {
+  // A feedback without a preparation since the last one (a caller that repeats the phase)
+  // starts from the expanded plan, as the preparation would.
+  expandStates();
   stats_.fallback = false;
+  // The plan's steering angles as they stand: what a failed or stopped sample reports.
+  double plan_delta = 0.0;
+  for (int i = 1; i <= N_; ++i) plan_delta = std::max(plan_delta, std::abs(z_[i](Ix::delta)));
+  stats_.plan_max_abs_delta_rad = plan_delta;
   bool ok = false;
   if (!stats_.safe_stop && prepared_ && z0.allFinite() && std::isfinite(u1_hat_mps)) {
     ok = solveQp(z0, u1_hat_mps, w_);
@@ -250,11 +261,6 @@ Command Nmpc::feedback(const AugVec& z0, double u1_hat_mps) {
       stats_.safe_stop = true;
       return Command{0.0, 0.0, true};
     }
-  }
-  if (!ok) {
-    double max_delta = 0.0;
-    for (int i = 1; i <= N_; ++i) max_delta = std::max(max_delta, std::abs(z_[i](Ix::delta)));
-    stats_.plan_max_abs_delta_rad = max_delta;
   }
   // u_[0] is the new plan's first control, or the shifted previous plan's on failure.
   Command cmd;

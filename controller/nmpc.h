@@ -59,7 +59,7 @@ struct NmpcOptions {
   double soft_penalty = 1000.0;      ///< rho, exact-penalty weight of the slack [1/rad]
   double slack_weight = 1.0;         ///< w_s, keeps the QP strictly convex [1/rad^2]
   double levenberg_marquardt = 0.0;  ///< added to the condensed Hessian's diagonal [-]
-  /// QP iteration cap [-]. Each active bound is an iteration of about 0.6 us; at N = 30 the
+  /// QP iteration cap [-]. Each active bound is an iteration of about 0.5 us; at N = 30 the
   /// catch-up at a run's start holds up to about 60 of them and takes up to 159 iterations.
   int max_qp_iterations = 400;
   int max_failures = 15;  ///< failed samples in a row before the safe stop [-]
@@ -104,8 +104,9 @@ class Nmpc {
   /// caller fills it with the references (the weights turn with it); otherwise it is not read.
   Eigen::VectorXd& referenceHeadings() { return ref_heading_; }
 
-  /// Preparation phase: shift the previous solution (if `shift`), integrate and linearize along
-  /// the guess, condense, factorize the condensed Hessian. No allocation.
+  /// Preparation phase: apply the last feedback's expansion of the states, shift the previous
+  /// solution (if `shift`), integrate and linearize along the guess, condense, factorize the
+  /// condensed Hessian. No allocation.
   void prepare(bool shift = true);
 
   /// Feedback phase: embed z0 = (x_hat, p_hat) and the speed reference u1_hat, solve the QP, and
@@ -147,7 +148,8 @@ class Nmpc {
   // positionRows(i) written into the condensing's state rows.
   void setPositionRows();
   // Row r of the Gauss–Newton expansion G_i w of node i's state over G_i's nonzero columns, in
-  // column order: the order of the dense product it replaces (the same bits).
+  // column order from +0: the order of Eigen's product G_i * w, whose zero columns would add
+  // zero products (the same bits in a build without fused multiply-adds).
   double expansionRow(int i, int r) const;
   // Applies a pending expansion z_i += G_i w + e_i, i = 1..N, of the last successful feedback.
   void expandStates();

@@ -42,7 +42,8 @@
 // Costs per iteration (n variables, q active): b is a row of J0 for a bound (O(n)), a triangular
 // product for a row (O(n^2 / 2)); the projection O(2 n q) to O(4 n q); z O(n^2 / 2) (O(n (n - c))
 // for bound c added to an empty active set); a drop at position k O(6 n (q - k)); choosing the
-// next constraint O(m n) for A x, or O(nonzeros of A) with the caller's QpRowData. J0 is stored
+// next constraint O(m n) for A x, or the sum of the columns' nonzero ranges with the caller's
+// QpRowData. J0 is stored
 // together with its transpose so that both triangular products run over contiguous columns. No
 // memory is allocated in factorize() or solve(): all workspace is sized in the constructor for n <=
 // max_n, m <= max_m. Arguments that are not plain column-major Eigen objects or blocks of them are
@@ -101,7 +102,7 @@ struct QpStats {
 /// solve, computed once by DenseQpSolver::analyzeRows(A): the norms of A's rows and, for every
 /// column, the range of rows where it is nonzero, so that the products with A skip its zeros.
 struct QpRowData {
-  Eigen::VectorXd norms;       ///< ||a_i||_2, as rowNorms() computes them
+  Eigen::VectorXd norms;       ///< ||a_i||_2, each summed over its row from the left
   std::vector<int> row_begin;  ///< per column j: A(i, j) == 0 outside [row_begin[j], row_end[j])
   std::vector<int> row_end;
 };
@@ -124,9 +125,11 @@ class DenseQpSolver {
   /// Allocation-free. On kOptimal x(), y_bounds(), y_general() hold the solution; on kInfeasible
   /// and kIterationLimit they hold the last (dual feasible, primal infeasible) iterate; on input
   /// errors they are zero.
-  /// `rows`, when given, is analyzeRows() of this very A (the caller's promise): the solver then
-  /// skips A's zeros in its products A x and takes the row norms from it. The results are the
-  /// same bits with or without it.
+  /// `rows`, when given, is analyzeRows() of this very A (the caller's promise; not checked
+  /// beyond its sizes): the solver then skips A's zeros in its products A x and takes the row
+  /// norms from it. Each sum keeps its order, so the results are the same bits with or without
+  /// it in a build that rounds every product and sum (the portable one, without fused
+  /// multiply-adds).
   QpStatus solve(const Eigen::Ref<const Eigen::VectorXd>& g,
                  const Eigen::Ref<const Eigen::VectorXd>& lb,
                  const Eigen::Ref<const Eigen::VectorXd>& ub,

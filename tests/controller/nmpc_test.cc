@@ -217,12 +217,22 @@ TEST(Nmpc, FailedSampleAppliesTheShiftedPlanAndRepeatedFailuresStopSafely) {
   EXPECT_DOUBLE_EQ(c.u1_mps, planned_next(Ix::u1));
   EXPECT_DOUBLE_EQ(c.u2_radps, planned_next(Ix::u2));
   EXPECT_FALSE(c.brake);
+  // Every sample, failed and stopped ones included, reports the steering angles of the plan it
+  // leaves (the shifted previous one).
+  auto planDelta = [&] {
+    double d = 0.0;
+    for (int i = 1; i <= nmpc.horizon(); ++i)
+      d = std::max(d, std::abs(nmpc.states()[i](Ix::delta)));
+    return d;
+  };
+  EXPECT_EQ(nmpc.stats().plan_max_abs_delta_rad, planDelta());
   Command last;
   for (int k = 2; k <= o.max_failures; ++k) {
     straightReferences(nmpc, 0.2 * k);
     nmpc.prepare(true);
     last = nmpc.feedback(bad, 1.5);
     ASSERT_TRUE(std::isfinite(last.u1_mps) && std::isfinite(last.u2_radps));
+    EXPECT_EQ(nmpc.stats().plan_max_abs_delta_rad, planDelta()) << k;
   }
   EXPECT_TRUE(nmpc.stats().safe_stop);
   EXPECT_TRUE(last.brake);
@@ -230,6 +240,42 @@ TEST(Nmpc, FailedSampleAppliesTheShiftedPlanAndRepeatedFailuresStopSafely) {
   // A safe stop is final: even a good estimate now keeps the tractor stopped.
   nmpc.prepare(true);
   EXPECT_TRUE(nmpc.feedback(z0, 1.5).brake);
+  EXPECT_EQ(nmpc.stats().plan_max_abs_delta_rad, planDelta());
+}
+
+TEST(Nmpc, ASecondFeedbackWithoutAPreparationStartsFromTheFirstOnesExpandedPlan) {
+  // A caller may repeat the feedback phase within a sample (the Python Simulation's feedback()
+  // and then step() without a command). The second one must start from the plan the first one
+  // left, expanded, as it does when its states are read in between.
+  const KinematicModel model;
+  const NmpcOptions o;
+  Nmpc repeated(model, o), read(model, o);
+  AugVec z = augment(StateVec(0, 2.0, 0.5, 0), ParamVec(0.9, 0.8));
+  for (Nmpc* n : {&repeated, &read}) {
+    n->initialize(z, 1.5);
+    straightReferences(*n, 0);
+    n->prepare(false);
+  }
+  const AugVec z_later = augment(StateVec(0.05, 1.98, 0.49, 0.01), ParamVec(0.9, 0.8));
+  repeated.feedback(z, 1.5);
+  read.feedback(z, 1.5);
+  (void)read.states();  // applies the first expansion now
+  const Command a = repeated.feedback(z_later, 1.5);
+  const Command b = read.feedback(z_later, 1.5);
+  EXPECT_EQ(a.u1_mps, b.u1_mps);
+  EXPECT_EQ(a.u2_radps, b.u2_radps);
+  EXPECT_EQ(repeated.stats().plan_max_abs_delta_rad, read.stats().plan_max_abs_delta_rad);
+  for (Nmpc* n : {&repeated, &read}) {
+    straightReferences(*n, 0.2);
+    n->prepare(true);
+  }
+  const Command a2 = repeated.feedback(z_later, 1.5);
+  const Command b2 = read.feedback(z_later, 1.5);
+  EXPECT_EQ(a2.u1_mps, b2.u1_mps);
+  EXPECT_EQ(a2.u2_radps, b2.u2_radps);
+  for (int i = 0; i <= o.horizon; ++i) {
+    for (int r = 0; r < kNz; ++r) ASSERT_EQ(repeated.states()[i](r), read.states()[i](r)) << i;
+  }
 }
 
 TEST(Nmpc, HeadlandTurnQpsSatisfyTheirOptimalityConditions) {

@@ -399,6 +399,16 @@ TEST(DenseQpSolver, AnalyzeRowsFindsEachColumnsNonzeroRowsAndTheRowNorms) {
   EXPECT_EQ(d.row_end[2], 1);
   ASSERT_EQ(d.norms.size(), 4);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(d.norms(i), A.row(i).norm()) << "row " << i;
+  // Dense rows of every length the NMPC and the MHE have: the same sum as the row's own norm.
+  for (int cols = 1; cols <= 40; ++cols) {
+    RandomStream rng(kSeed, "qp/rownorms/" + std::to_string(cols));
+    Eigen::MatrixXd D(7, cols);
+    for (int i = 0; i < D.rows(); ++i) {
+      for (int j = 0; j < cols; ++j) D(i, j) = rng.normal() * std::pow(10.0, rng.uniform(-3, 3));
+    }
+    const QpRowData dd = DenseQpSolver::analyzeRows(D);
+    for (int i = 0; i < D.rows(); ++i) ASSERT_EQ(dd.norms(i), D.row(i).norm()) << cols << ", " << i;
+  }
 }
 
 TEST(DenseQpSolver, TheRowDataOfAConstantMatrixGivesTheBitsOfTheSolveWithoutIt) {
@@ -461,6 +471,10 @@ TEST(DenseQpSolver, RowDataOfAnotherShapeIsRefused) {
   ASSERT_EQ(solver.factorize(p.H), QpStatus::kOptimal);
   const QpRowData wrong = DenseQpSolver::analyzeRows(Eigen::MatrixXd::Ones(2, 2));
   EXPECT_EQ(solver.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA, &wrong), QpStatus::kInvalidDimensions);
+  // The right rows, the wrong number of columns.
+  const QpRowData wrong_columns = DenseQpSolver::analyzeRows(Eigen::MatrixXd::Ones(1, 3));
+  EXPECT_EQ(solver.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA, &wrong_columns),
+            QpStatus::kInvalidDimensions);
   const QpRowData right = DenseQpSolver::analyzeRows(p.A);
   EXPECT_EQ(solver.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA, &right), QpStatus::kOptimal);
 }
