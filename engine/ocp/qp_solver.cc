@@ -156,7 +156,6 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
 }
 
 QpStatus DenseQpSolver::fail(QpStatus status) {
-  rows_ = nullptr;
   q_ = 0;
   x_.head(n_).setZero();
   y_bounds_.head(n_).setZero();
@@ -167,7 +166,6 @@ QpStatus DenseQpSolver::fail(QpStatus status) {
 }
 
 QpStatus DenseQpSolver::finish(QpStatus status) {
-  rows_ = nullptr;  // the caller's data is for this solve only
   const int n = n_;
   y_bounds_.head(n).setZero();
   y_general_.head(m_).setZero();
@@ -311,22 +309,19 @@ QpRowData DenseQpSolver::analyzeRows(const Eigen::Ref<const Eigen::MatrixXd>& A)
 void DenseQpSolver::multiplyA(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   const int m = m_;
   if (m == 0) return;
-  // From 128 columns on, Eigen's product sums each row in blocks of columns.
-  if (!rows_ || n_ >= 128) {
+  if (!rows_) {
     ax_.head(m).noalias() = A * x_.head(n_);
     return;
   }
   // Column by column, each row's sum from the left as Eigen's matrix-vector product takes it
-  // (a_ij x_j + sum, from +0, with a fused multiply-add where the build has them); the zeros
-  // skipped would add zero products, which leave a sum that starts at +0 as it is.
-  double* __restrict ax = ax_.data();
-  for (int i = 0; i < m; ++i) ax[i] = 0.0;
-  const std::ptrdiff_t ld = A.outerStride();
+  // below 128 columns (a_i0 x_0 + a_i1 x_1 + ... from +0); the zeros skipped would add zero
+  // products, which leave a sum that starts at +0 as it is. (From 128 columns on Eigen sums
+  // blocks of columns apart, and a build with fused multiply-adds may round the two apart.)
+  ax_.head(m).setZero();
   for (int j = 0; j < n_; ++j) {
-    const double xj = x_(j);
-    const double* __restrict a = A.data() + j * ld;
-    const int end = rows_->row_end[j];
-    for (int i = rows_->row_begin[j]; i < end; ++i) ax[i] = a[i] * xj + ax[i];
+    const int begin = rows_->row_begin[j];
+    const int count = rows_->row_end[j] - begin;
+    if (count > 0) ax_.segment(begin, count) += x_(j) * A.col(j).segment(begin, count);
   }
 }
 
@@ -513,9 +508,8 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   const int n = n_;
   if (g.size() != n || lb.size() != n || ub.size() != n || m > max_m_ || lbA.size() != m ||
       ubA.size() != m || (m > 0 && A.cols() != n) ||
-      (rows && m > 0 &&
-       (rows->norms.size() != m || static_cast<int>(rows->row_begin.size()) != n ||
-        static_cast<int>(rows->row_end.size()) != n))) {
+      (rows && (rows->norms.size() != m || static_cast<int>(rows->row_begin.size()) != n ||
+                static_cast<int>(rows->row_end.size()) != n))) {
     return fail(QpStatus::kInvalidDimensions);
   }
 
@@ -534,8 +528,8 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   if (nan_bound) return fail(QpStatus::kNonFinite);
 
   // Row norms: the caller's, or computed when first needed (violated rows, rows being added).
-  rows_ = m > 0 ? rows : nullptr;
-  if (rows_) {
+  rows_ = rows;
+  if (rows) {
     row_norm_.head(m) = rows->norms;
   } else {
     row_norm_.head(m).setConstant(-1.0);

@@ -127,9 +127,9 @@ class DenseQpSolver {
   /// errors they are zero.
   /// `rows`, when given, is analyzeRows() of this very A (the caller's promise; not checked
   /// beyond its sizes): the solver then skips A's zeros in its products A x and takes the row
-  /// norms from it. Each sum keeps its order, so the results are the same bits with or without
-  /// it in a build that rounds every product and sum (the portable one, without fused
-  /// multiply-adds).
+  /// norms from it. Each sum keeps its order, so for n < 128, in a build that rounds every
+  /// product and sum (the portable one, without fused multiply-adds), the results are the same
+  /// bits with or without it. The solver keeps the pointer for the one solve.
   QpStatus solve(const Eigen::Ref<const Eigen::VectorXd>& g,
                  const Eigen::Ref<const Eigen::VectorXd>& lb,
                  const Eigen::Ref<const Eigen::VectorXd>& ub,
