@@ -62,7 +62,7 @@ struct NmpcOptions {
   /// QP iteration cap [-]. Each active bound is an iteration of about 0.5 us; at N = 30 the
   /// catch-up at a run's start holds up to about 60 of them and takes up to 159 iterations.
   int max_qp_iterations = 400;
-  int max_failures = 15;  ///< failed samples in a row before the safe stop [-]
+  int max_failures = 15;             ///< failed samples in a row before the safe stop [-]
 };
 
 /// Solver health of the last feedback phase.

@@ -43,11 +43,10 @@
 // product for a row (O(n^2 / 2)); the projection O(2 n q) to O(4 n q); z O(n^2 / 2) (O(n (n - c))
 // for bound c added to an empty active set); a drop at position k O(6 n (q - k)); choosing the
 // next constraint O(m n) for A x, or the sum of the columns' nonzero ranges with the caller's
-// QpRowData. J0 is stored
-// together with its transpose so that both triangular products run over contiguous columns. No
-// memory is allocated in factorize() or solve(): all workspace is sized in the constructor for n <=
-// max_n, m <= max_m. Arguments that are not plain column-major Eigen objects or blocks of them are
-// copied by Eigen::Ref at the call site.
+// QpRowData. J0 is stored together with its transpose so that both triangular products run over
+// contiguous columns. No memory is allocated in factorize() or solve(): all workspace is sized in
+// the constructor for n <= max_n, m <= max_m. Arguments that are not plain column-major Eigen
+// objects or blocks of them are copied by Eigen::Ref at the call site.
 
 #include <Eigen/Core>
 
