@@ -75,13 +75,15 @@ void Ekf::update(const Vec3& y_state, bool gps_valid) {
 
 EkfEstimator::EkfEstimator(const KinematicModel& model, const EkfOptions& options,
                            bool fixed_params, const TerrainCompensationOptions& terrain,
-                           const GyroHeadingOptions& gyro_heading)
+                           const GyroHeadingOptions& gyro_heading,
+                           const GyroSteeringOptions& gyro_steering)
     : model_(model),
       options_(options),
       ekf_(model, options, fixed_params),
       course_(options.startup),
       terrain_(terrain),
-      gyro_heading_(gyro_heading) {}
+      gyro_heading_(gyro_heading),
+      gyro_steering_(gyro_steering, model.wheelbase_m()) {}
 
 Estimate EkfEstimator::estimate(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
@@ -115,6 +117,9 @@ Estimate EkfEstimator::estimate(const Measurement& y) {
   e.p = p_raw.cwiseMax(options_.safety_min).cwiseMin(options_.safety_max);
   e.x(Ix::beta) =
       gyro_heading_.update(y, e.x(Ix::beta), terrain_.roll_rad(), terrain_.pitch_rad());
+  e.p(Ix::p_mu) =
+      gyro_steering_.update(y, e.p(Ix::p_mu), e.p(Ix::p_kappa), terrain_.roll_rad(),
+                            terrain_.pitch_rad(), options_.safety_min, options_.safety_max);
   e.u1_hat_mps = y.u1_mps;
   e.valid = true;
   health_.qp_status = 0;
@@ -145,10 +150,11 @@ EstimatorComponent ekfComponent() {
   c.description = "extended Kalman filter of the same augmented state, the baseline of Sec. 6";
   c.keys = terrainCompensationKeys();
   for (KeySpec& k : gyroHeadingKeys()) c.keys.push_back(std::move(k));
+  for (KeySpec& k : gyroSteeringKeys()) c.keys.push_back(std::move(k));
   c.make = [](const ScenarioReader& sc, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
     return std::make_unique<EkfEstimator>(ctx.model, ekfOptionsFrom(sc), ctx.fixed_params,
                                           terrainCompensationOptionsFrom(sc),
-                                          gyroHeadingOptionsFrom(sc));
+                                          gyroHeadingOptionsFrom(sc), gyroSteeringOptionsFrom(sc));
   };
   return c;
 }

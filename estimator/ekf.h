@@ -89,7 +89,8 @@ class EkfEstimator final : public Estimator {
   /// @param fixed_params kappa = mu = 1 fixed (the no-adaptation ablation).
   EkfEstimator(const KinematicModel& model, const EkfOptions& options, bool fixed_params,
                const TerrainCompensationOptions& terrain = TerrainCompensationOptions{},
-               const GyroHeadingOptions& gyro_heading = GyroHeadingOptions{});
+               const GyroHeadingOptions& gyro_heading = GyroHeadingOptions{},
+               const GyroSteeringOptions& gyro_steering = GyroSteeringOptions{});
 
   std::string name() const override { return "ekf"; }
   Estimate estimate(const Measurement& y) override;
@@ -105,6 +106,7 @@ class EkfEstimator final : public Estimator {
   CourseInitializer course_;
   TerrainCompensation terrain_;
   GyroHeading gyro_heading_;
+  GyroSteering gyro_steering_;
   bool started_ = false;
   Eigen::Vector2d last_fix_ = Eigen::Vector2d::Zero();
   EstimatorHealth health_;

@@ -6,7 +6,8 @@ namespace ft {
 
 MheEstimator::MheEstimator(const KinematicModel& model, const MheOptions& options,
                            bool fixed_params, const TerrainCompensationOptions& terrain,
-                           const GyroHeadingOptions& gyro_heading)
+                           const GyroHeadingOptions& gyro_heading,
+                           const GyroSteeringOptions& gyro_steering)
     : model_(model),
       options_(options),
       mhe_(model, options, fixed_params),
@@ -14,7 +15,8 @@ MheEstimator::MheEstimator(const KinematicModel& model, const MheOptions& option
       buffer_(options.horizon + 1),
       terrain_(terrain),
       correction_(options.horizon + 1, Eigen::Vector2d::Zero()),
-      gyro_heading_(gyro_heading) {}
+      gyro_heading_(gyro_heading),
+      gyro_steering_(gyro_steering, model.wheelbase_m()) {}
 
 Estimate MheEstimator::standing(const Measurement& y) {
   if (y.gps_valid) last_fix_ = y.gps_W_m;
@@ -84,6 +86,9 @@ Estimate MheEstimator::estimate(const Measurement& y) {
   const double tol = 1e-9;
   health_.param_out_of_bounds = (e.p.array() < options_.param_min - tol).any() ||
                                 (e.p.array() > options_.param_max + tol).any();
+  e.p(Ix::p_mu) =
+      gyro_steering_.update(y, e.p(Ix::p_mu), e.p(Ix::p_kappa), terrain_.roll_rad(),
+                            terrain_.pitch_rad(), options_.param_min, options_.param_max);
   return e;
 }
 
@@ -146,10 +151,11 @@ EstimatorComponent mheComponent() {
   // clang-format on
   for (KeySpec& k : terrainCompensationKeys()) c.keys.push_back(std::move(k));
   for (KeySpec& k : gyroHeadingKeys()) c.keys.push_back(std::move(k));
+  for (KeySpec& k : gyroSteeringKeys()) c.keys.push_back(std::move(k));
   c.make = [](const ScenarioReader& sc, const EstimatorContext& ctx) -> std::unique_ptr<Estimator> {
     return std::make_unique<MheEstimator>(ctx.model, mheOptionsFrom(sc), ctx.fixed_params,
                                           terrainCompensationOptionsFrom(sc),
-                                          gyroHeadingOptionsFrom(sc));
+                                          gyroHeadingOptionsFrom(sc), gyroSteeringOptionsFrom(sc));
   };
   return c;
 }

@@ -23,7 +23,8 @@ class MheEstimator final : public Estimator {
   /// @param fixed_params kappa = mu = 1 fixed (the no-adaptation ablation).
   MheEstimator(const KinematicModel& model, const MheOptions& options, bool fixed_params,
                const TerrainCompensationOptions& terrain = TerrainCompensationOptions{},
-               const GyroHeadingOptions& gyro_heading = GyroHeadingOptions{});
+               const GyroHeadingOptions& gyro_heading = GyroHeadingOptions{},
+               const GyroSteeringOptions& gyro_steering = GyroSteeringOptions{});
 
   std::string name() const override { return "mhe"; }
   Estimate estimate(const Measurement& y) override;
@@ -49,6 +50,7 @@ class MheEstimator final : public Estimator {
   TerrainCompensation terrain_;
   std::vector<Eigen::Vector2d> correction_;  // the terrain correction c_B of each buffered sample
   GyroHeading gyro_heading_;
+  GyroSteering gyro_steering_;
   double last_beta_rad_ = 0.0;  // heading and kappa of the last estimate, for the correction
   double last_kappa_ = 1.0;
   int buffered_ = 0;

@@ -196,6 +196,51 @@ TEST(ClosedLoopFieldtrackTest, OnMudTheNmpcBeatsTunedPurePursuitOnTheStrips) {
   EXPECT_LE(median(nmpc), 0.8 * median(pursuit));
 }
 
+// The mean over a run's headland turns of |the turn's mean estimated mu - its mean true mu|, over
+// the samples that steer more than 0.2 rad (where the plant's mu is defined and observable).
+double turnMuError(const RunResult& r) {
+  const auto& samples = r.recorder.samples();
+  double total = 0.0;
+  int turns = 0;
+  double est = 0.0, truth = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k <= samples.size(); ++k) {
+    const bool turn = k < samples.size() && r.metrics.derived[k].segment == Segment::kHeadland;
+    if (turn) {
+      const SampleRecord& s = samples[k];
+      if (std::isfinite(s.truth.mu) && std::abs(s.truth.x(Ix::delta)) > 0.2) {
+        est += s.estimate.p(Ix::p_mu);
+        truth += s.truth.mu;
+        ++n;
+      }
+    } else if (n > 0) {
+      total += std::abs(est - truth) / n;
+      ++turns;
+      est = truth = 0.0;
+      n = 0;
+    }
+  }
+  return turns > 0 ? total / turns : NAN;
+}
+
+// The gyro's steering slip (gyro_steering.tau_s) brings the estimate's mu in mud's turns to the
+// plant's: over four seeds the turns' mean error at most 0.6 of the MHE's own (measured over 20
+// seeds of a batch: 0.029 against 0.063).
+TEST(ClosedLoopFieldtrackTest, TheGyrosSteeringSlipBringsMuToThePlantsInMudsTurns) {
+  std::vector<std::pair<std::string, std::string>> mud = {{"soil", "mud"},
+                                                          {"vehicle.four_wheel_drive", "true"}};
+  double off = 0.0, on = 0.0;
+  for (int seed = 1; seed <= 4; ++seed) {
+    off += turnMuError(runScenario(scenario("fieldtrack", seed, mud)));
+    std::vector<std::pair<std::string, std::string>> fused = mud;
+    fused.emplace_back("gyro_steering.tau_s", "1");
+    on += turnMuError(runScenario(scenario("fieldtrack", seed, fused)));
+  }
+  std::printf("mean turn mu error: MHE %.3f, with the gyro's fit %.3f\n", off / 4, on / 4);
+  ASSERT_TRUE(std::isfinite(off) && std::isfinite(on));
+  EXPECT_LE(on, 0.6 * off);
+}
+
 // At Ts 0.1 s with N = 30 the NMPC's QP at the start of a run, while the tractor catches up with
 // the reference against its bounds, takes more iterations than a limit of 100 allows (this mud
 // run: 4 failed QPs at 100, up to 121 iterations without a limit); the default limit holds it.
