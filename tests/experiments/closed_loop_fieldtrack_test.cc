@@ -227,8 +227,8 @@ double turnMuError(const RunResult& r) {
 // plant's: over four seeds the turns' mean error at most 0.6 of the MHE's own (measured over 20
 // seeds of a batch: 0.029 against 0.063).
 TEST(ClosedLoopFieldtrackTest, TheGyrosSteeringSlipBringsMuToThePlantsInMudsTurns) {
-  std::vector<std::pair<std::string, std::string>> mud = {{"soil", "mud"},
-                                                          {"vehicle.four_wheel_drive", "true"}};
+  const std::vector<std::pair<std::string, std::string>> mud = {
+      {"soil", "mud"}, {"vehicle.four_wheel_drive", "true"}};
   double off = 0.0, on = 0.0;
   for (int seed = 1; seed <= 4; ++seed) {
     off += turnMuError(runScenario(scenario("fieldtrack", seed, mud)));
