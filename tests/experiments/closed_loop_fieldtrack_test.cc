@@ -26,21 +26,24 @@ Scenario scenario(const std::string& stack, long long seed,
   return sc;
 }
 
+/// The [begin, end) sample ranges of each stretch of consecutive samples in `segment`.
+std::vector<std::pair<std::size_t, std::size_t>> segmentRuns(const RunMetrics& m, Segment segment) {
+  std::vector<std::pair<std::size_t, std::size_t>> runs;
+  for (std::size_t k = 0; k < m.derived.size(); ++k) {
+    if (m.derived[k].segment != segment) continue;
+    if (runs.empty() || runs.back().second != k) runs.emplace_back(k, k);
+    runs.back().second = k + 1;
+  }
+  return runs;
+}
+
 /// The signed lateral offset (+ left) of the true rear axle, averaged over each strip.
 std::vector<double> stripOffsets(const RunMetrics& m) {
   std::vector<double> means;
-  double sum = 0.0;
-  int n = 0;
-  for (std::size_t k = 0; k <= m.derived.size(); ++k) {
-    const bool strip = k < m.derived.size() && m.derived[k].segment == Segment::kStrip;
-    if (strip) {
-      sum += m.derived[k].lateral_true_m;
-      ++n;
-    } else if (n > 0) {
-      means.push_back(sum / n);
-      sum = 0.0;
-      n = 0;
-    }
+  for (const auto& [begin, end] : segmentRuns(m, Segment::kStrip)) {
+    double sum = 0.0;
+    for (std::size_t k = begin; k < end; ++k) sum += m.derived[k].lateral_true_m;
+    means.push_back(sum / static_cast<double>(end - begin));
   }
   return means;
 }
@@ -73,19 +76,13 @@ double median(std::vector<double> v) {
 /// north-south strips, its lateral error.
 std::vector<double> stripEstimateErrors(const RunResult& r) {
   std::vector<double> means;
-  double sum = 0.0;
-  int n = 0;
   const auto& samples = r.recorder.samples();
-  for (std::size_t k = 0; k <= samples.size(); ++k) {
-    const bool strip = k < samples.size() && r.metrics.derived[k].segment == Segment::kStrip;
-    if (strip) {
+  for (const auto& [begin, end] : segmentRuns(r.metrics, Segment::kStrip)) {
+    double sum = 0.0;
+    for (std::size_t k = begin; k < end; ++k) {
       sum += samples[k].estimate.x(Ix::x) - samples[k].truth.x(Ix::x);
-      ++n;
-    } else if (n > 0) {
-      means.push_back(sum / n);
-      sum = 0.0;
-      n = 0;
     }
+    means.push_back(sum / static_cast<double>(end - begin));
   }
   return means;
 }
@@ -202,23 +199,20 @@ double turnMuError(const RunResult& r) {
   const auto& samples = r.recorder.samples();
   double total = 0.0;
   int turns = 0;
-  double est = 0.0, truth = 0.0;
-  int n = 0;
-  for (std::size_t k = 0; k <= samples.size(); ++k) {
-    const bool turn = k < samples.size() && r.metrics.derived[k].segment == Segment::kHeadland;
-    if (turn) {
+  for (const auto& [begin, end] : segmentRuns(r.metrics, Segment::kHeadland)) {
+    double est = 0.0, truth = 0.0;
+    int n = 0;
+    for (std::size_t k = begin; k < end; ++k) {
       const SampleRecord& s = samples[k];
       if (std::isfinite(s.truth.mu) && std::abs(s.truth.x(Ix::delta)) > 0.2) {
         est += s.estimate.p(Ix::p_mu);
         truth += s.truth.mu;
         ++n;
       }
-    } else if (n > 0) {
-      total += std::abs(est - truth) / n;
-      ++turns;
-      est = truth = 0.0;
-      n = 0;
     }
+    if (n == 0) continue;
+    total += std::abs(est - truth) / n;
+    ++turns;
   }
   return turns > 0 ? total / turns : NAN;
 }
