@@ -16,7 +16,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kCostRoundoff = 100.0 * std::numeric_limits<double>::epsilon();
 }  // namespace
 
-Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
+template <class Model>
+NmpcT<Model>::NmpcT(const Model& model, const NmpcOptions& options)
     : model_(model),
       options_(options),
       N_(options.horizon),
@@ -26,12 +27,12 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
                  ocp::QpOptions{options.max_qp_iterations}),
       ref_xy_(Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, options.horizon + 1)),
       ref_heading_(Eigen::VectorXd::Zero(options.horizon + 1)),
-      z_(options.horizon + 1, AugVec::Zero()),
+      z_(options.horizon + 1, Vz::Zero()),
       u_(options.horizon, ControlVec::Zero()),
       dg_du1hat_(Eigen::VectorXd::Zero(kNu * options.horizon)),
       delta_base_(Eigen::VectorXd::Zero(options.horizon + 1)),
-      delta_z0_(Eigen::MatrixXd::Zero(options.horizon + 1, kNz)),
-      w_(Eigen::VectorXd::Zero(kNz + kNu * options.horizon)) {
+      delta_z0_(Eigen::MatrixXd::Zero(options.horizon + 1, NZ)),
+      w_(Eigen::VectorXd::Zero(NZ + kNu * options.horizon)) {
   const int n = kNu * N_ + 1, m = 2 * N_;
   qp_.H = Eigen::MatrixXd::Zero(n, n);
   qp_.A = Eigen::MatrixXd::Zero(m, n);
@@ -69,7 +70,8 @@ Nmpc::Nmpc(const KinematicModel& model, const NmpcOptions& options)
   a_rows_ = ocp::DenseQpSolver::analyzeRows(qp_.A);  // A never changes
 }
 
-Eigen::Matrix2d Nmpc::positionRows(int i) const {
+template <class Model>
+Eigen::Matrix2d NmpcT<Model>::positionRows(int i) const {
   const bool terminal = i == N_;
   const double wx = terminal ? options_.terminal_weight_x : options_.weight_x;
   const double wy = terminal ? options_.terminal_weight_y : options_.weight_y;
@@ -86,7 +88,8 @@ Eigen::Matrix2d Nmpc::positionRows(int i) const {
   return rows;
 }
 
-void Nmpc::setPositionRows() {
+template <class Model>
+void NmpcT<Model>::setPositionRows() {
   for (int i = 0; i <= N_; ++i) {
     const Eigen::Matrix2d rows = positionRows(i);
     cond_.Rz(i).col(Ix::x) = rows.col(0);
@@ -94,7 +97,8 @@ void Nmpc::setPositionRows() {
   }
 }
 
-void Nmpc::initialize(const AugVec& z0, double u1_guess_mps) {
+template <class Model>
+void NmpcT<Model>::initialize(const Vz& z0, double u1_guess_mps) {
   expansion_pending_ = false;
   z_[0] = z0;
   for (int i = 0; i < N_; ++i) {
@@ -106,9 +110,10 @@ void Nmpc::initialize(const AugVec& z0, double u1_guess_mps) {
   prepared_ = false;
 }
 
-void Nmpc::linearize(bool extend) {
+template <class Model>
+void NmpcT<Model>::linearize(bool extend) {
   if (options_.lateral_weight_factor != 1.0) setPositionRows();  // they turn with the reference
-  AugVec z_next;
+  Vz z_next;
   for (int i = 0; i <= N_; ++i) {
     if (i < N_) {
       integrator_.integrate(z_[i], u_[i], z_next, cond_.A(i), cond_.B(i));
@@ -124,16 +129,18 @@ void Nmpc::linearize(bool extend) {
   cond_.condense(true, false);
 }
 
-double Nmpc::expansionRow(int i, int r) const {
+template <class Model>
+double NmpcT<Model>::expansionRow(int i, int r) const {
   // G_i is zero past column uColumn(i); a zero column would add a zero product.
   const double* G = cond_.G(i).data();
   const int cols = cond_.uColumn(i);
   double s = 0.0;
-  for (int c = 0; c < cols; ++c) s = G[kNz * c + r] * w_(c) + s;
+  for (int c = 0; c < cols; ++c) s = G[NZ * c + r] * w_(c) + s;
   return s;
 }
 
-void Nmpc::expandStates() {
+template <class Model>
+void NmpcT<Model>::expandStates() {
   if (!expansion_pending_) return;
   expansion_pending_ = false;
   for (int i = 1; i <= N_; ++i) {
@@ -141,17 +148,18 @@ void Nmpc::expandStates() {
     // so that a compiler that contracts it into fused multiply-adds does so in both.
     const double* G = cond_.G(i).data();
     const int cols = cond_.uColumn(i);
-    double s[kNz] = {};
+    double s[NZ] = {};
     for (int c = 0; c < cols; ++c) {
       const double wc = w_(c);
-      for (int r = 0; r < kNz; ++r) s[r] = G[kNz * c + r] * wc + s[r];
+      for (int r = 0; r < NZ; ++r) s[r] = G[NZ * c + r] * wc + s[r];
     }
-    for (int r = 0; r < kNz; ++r) z_[i](r) = z_[i](r) + s[r];
+    for (int r = 0; r < NZ; ++r) z_[i](r) = z_[i](r) + s[r];
     z_[i] += cond_.e(i);
   }
 }
 
-void Nmpc::prepare(bool shift) {
+template <class Model>
+void NmpcT<Model>::prepare(bool shift) {
   expandStates();
   if (shift) {
     for (int i = 0; i < N_; ++i) z_[i] = z_[i + 1];
@@ -165,7 +173,7 @@ void Nmpc::prepare(bool shift) {
   // The input block of the condensed H (its lower triangle), mirrored as it is copied.
   const Eigen::MatrixXd& H = cond_.H();
   for (int j = 0; j < nu; ++j) {
-    const double* src = H.col(kNz + j).data() + kNz;
+    const double* src = H.col(NZ + j).data() + NZ;
     double* dst = qp_.H.col(j).data();
     ocp::kernels::copy(dst, src, j, nu);
     for (int i = j + 1; i < nu; ++i) qp_.H(j, i) = src[i];
@@ -177,14 +185,15 @@ void Nmpc::prepare(bool shift) {
   for (int i = 0; i < N_; ++i) dg_du1hat_(kNu * i + Ix::u1) = -options_.weight_u1;
   for (int i = 1; i <= N_; ++i) {
     delta_base_(i) = z_[i](Ix::delta) + cond_.e(i)(Ix::delta);
-    delta_z0_.row(i) = cond_.G(i).row(Ix::delta).head(kNz);
+    delta_z0_.row(i) = cond_.G(i).row(Ix::delta).head(NZ);
   }
   prepared_ = qp_solver_.factorize(qp_.H) == ocp::QpStatus::kOptimal;
 }
 
-bool Nmpc::solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w) {
+template <class Model>
+bool NmpcT<Model>::solveQp(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w) {
   const int nu = kNu * N_, n = nu + 1;
-  AugVec dz0 = z0 - z_[0];
+  Vz dz0 = z0 - z_[0];
   qp_.g.head(nu) = cond_.g().tail(nu);
   cond_.addInitialStateGradient(dz0, qp_.g.head(nu));
   qp_.g.head(nu) += dg_du1hat_ * (u1_hat_mps - u1_hat_prep_);
@@ -213,13 +222,14 @@ bool Nmpc::solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w) {
   if (status != ocp::QpStatus::kOptimal) return false;
   const auto x = qp_solver_.x();
   if (!x.allFinite()) return false;
-  w.head<kNz>() = dz0;
+  w.head<NZ>() = dz0;
   w.tail(nu) = x.head(nu);
   stats_.slack_rad = x(n - 1);
   return true;
 }
 
-Command Nmpc::feedback(const AugVec& z0, double u1_hat_mps) {
+template <class Model>
+Command NmpcT<Model>::feedback(const Vz& z0, double u1_hat_mps) {
   // A feedback without a preparation since the last one (a caller that repeats the phase)
   // starts from the expanded plan, as the preparation would.
   expandStates();
@@ -241,7 +251,7 @@ Command Nmpc::feedback(const AugVec& z0, double u1_hat_mps) {
   if (ok) {
     stats_.consecutive_failures = 0;
     stats_.step_norm = w_.norm();
-    for (int i = 0; i < N_; ++i) u_[i] += w_.segment<kNu>(kNz + kNu * i);
+    for (int i = 0; i < N_; ++i) u_[i] += w_.segment<kNu>(NZ + kNu * i);
     // The Gauss–Newton expansion step (the states follow the linearized dynamics) waits for the
     // next preparation, which is the first to read the states; only the plan's steering angles
     // are needed now, for its health.
@@ -274,9 +284,10 @@ Command Nmpc::feedback(const AugVec& z0, double u1_hat_mps) {
   return cmd;
 }
 
-double Nmpc::simulatedCost(const AugVec& z0, double u1_hat_mps,
+template <class Model>
+double NmpcT<Model>::simulatedCost(const Vz& z0, double u1_hat_mps,
                            const std::vector<ControlVec>& u) const {
-  AugVec z = z0;
+  Vz z = z0;
   double cost = 0.0, slack = 0.0;
   auto positionCost = [&](int i) {
     const Eigen::Vector2d e(z(Ix::x) - ref_xy_(0, i), z(Ix::y) - ref_xy_(1, i));
@@ -297,7 +308,8 @@ double Nmpc::simulatedCost(const AugVec& z0, double u1_hat_mps,
   return 0.5 * cost + options_.soft_penalty * slack + 0.5 * options_.slack_weight * slack * slack;
 }
 
-int Nmpc::solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterations, double tol) {
+template <class Model>
+int NmpcT<Model>::solveToConvergence(const Vz& z0, double u1_hat_mps, int max_iterations, double tol) {
   u1_hat_prep_ = u1_hat_mps;
   stats_.safe_stop = false;
   expansion_pending_ = false;  // the rollout below sets the states
@@ -316,7 +328,7 @@ int Nmpc::solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterat
     // Backtracking on the exact (simulated) objective.
     const ocp::LineSearchResult ls =
         ocp::backtrackingLineSearch(cost, kCostRoundoff, [&](double alpha) {
-          for (int i = 0; i < N_; ++i) trial[i] = u_[i] + alpha * w_.segment<kNu>(kNz + kNu * i);
+          for (int i = 0; i < N_; ++i) trial[i] = u_[i] + alpha * w_.segment<kNu>(NZ + kNu * i);
           return simulatedCost(z0, u1_hat_mps, trial);
         });
     if (!ls.accepted) return -1;  // no descent along the Gauss–Newton direction
@@ -326,5 +338,8 @@ int Nmpc::solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterat
   }
   return -1;
 }
+
+template class NmpcT<KinematicModel>;
+template class NmpcT<WheelLagModel>;
 
 }  // namespace ft

@@ -30,6 +30,7 @@
 #include "engine/ocp/qp_solver.h"
 #include "engine/ocp/rk4_sensitivity.h"
 #include "engine/types.h"
+#include "controller/wheel_lag_model.h"
 #include "vehicle/kinematic_model.h"
 
 namespace ft {
@@ -86,17 +87,23 @@ struct NmpcQp {
   Eigen::VectorXd g, lb, ub, lbA, ubA;
 };
 
-class Nmpc {
+/// The NMPC on a prediction model: KinematicModel (Eq. 1, the state z = (x, p)) or WheelLagModel
+/// (Eq. 1 with the wheel-speed loop, z = (x, v, p)). Model concept: that of ocp::Rk4Sensitivity,
+/// with x, y, beta, delta at the indices of Ix and u = (u1, u2).
+template <class Model>
+class NmpcT {
  public:
-  using Integrator = ocp::Rk4Sensitivity<KinematicModel>;
+  static constexpr int NZ = Model::kStates;
+  using Vz = Eigen::Matrix<double, NZ, 1>;
+  using Integrator = ocp::Rk4Sensitivity<Model>;
 
-  Nmpc(const KinematicModel& model, const NmpcOptions& options);
+  NmpcT(const Model& model, const NmpcOptions& options);
 
   const NmpcOptions& options() const { return options_; }
   int horizon() const { return N_; }
 
   /// Sets the guess: every control (u1_guess, 0) and the states integrated from z0.
-  void initialize(const AugVec& z0, double u1_guess_mps);
+  void initialize(const Vz& z0, double u1_guess_mps);
 
   /// Position references (x, y) at the nodes t_k + i Ts, i = 0..N, for the next feedback phase.
   Eigen::Matrix<double, 2, Eigen::Dynamic>& references() { return ref_xy_; }
@@ -113,14 +120,14 @@ class Nmpc {
   /// return the command to apply now. On a failed QP the shifted previous plan is applied; after
   /// max_failures failures in a row, a safe stop. Never returns a non-finite command. No
   /// allocation.
-  Command feedback(const AugVec& z0, double u1_hat_mps);
+  Command feedback(const Vz& z0, double u1_hat_mps);
 
   const NmpcStats& stats() const { return stats_; }
   /// Planned controls u_0..u_{N-1} and states z_0..z_N after the last feedback. The feedback
   /// phase leaves the states' Gauss–Newton expansion to the next preparation (it is not needed
   /// for the command); states() applies it first if it is still pending.
   const std::vector<ControlVec>& controls() const { return u_; }
-  const std::vector<AugVec>& states() {
+  const std::vector<Vz>& states() {
     expandStates();
     return z_;
   }
@@ -129,19 +136,19 @@ class Nmpc {
   const ocp::DenseQpSolver& qpSolver() const { return qp_solver_; }
 
   /// Objective of Eq. 5 plus the slack terms for controls u from z0, by forward simulation.
-  double simulatedCost(const AugVec& z0, double u1_hat_mps, const std::vector<ControlVec>& u) const;
+  double simulatedCost(const Vz& z0, double u1_hat_mps, const std::vector<ControlVec>& u) const;
 
   /// Gauss–Newton iterated to convergence with a backtracking line search on simulatedCost
   /// (ocp::backtrackingLineSearch), for a fixed z0 and references (the oracle comparison).
   /// Returns the number of iterations, or -1 if it did not converge within max_iterations or the
   /// search found no step of descent (it then takes none).
-  int solveToConvergence(const AugVec& z0, double u1_hat_mps, int max_iterations, double tol);
+  int solveToConvergence(const Vz& z0, double u1_hat_mps, int max_iterations, double tol);
 
  private:
   // Integrates and linearizes along the guess and condenses; with `extend`, z_N is first set to
   // the integration of the last interval.
   void linearize(bool extend);
-  bool solveQp(const AugVec& z0, double u1_hat_mps, Eigen::VectorXd& w);
+  bool solveQp(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w);
   // Node i's position weight, its sqrt as a 2x2 block: diag(sqrt(D_x), sqrt(D_y)) or, with
   // lateral_weight_factor != 1, diag(sqrt(w), sqrt(f w)) R(psi_ref,i).
   Eigen::Matrix2d positionRows(int i) const;
@@ -154,16 +161,16 @@ class Nmpc {
   // Applies a pending expansion z_i += G_i w + e_i, i = 1..N, of the last successful feedback.
   void expandStates();
 
-  KinematicModel model_;
+  Model model_;
   NmpcOptions options_;
   int N_;
   Integrator integrator_;
-  ocp::Condensing<kNz, kNu, 2> cond_;
+  ocp::Condensing<NZ, kNu, 2> cond_;
   ocp::DenseQpSolver qp_solver_;
 
   Eigen::Matrix<double, 2, Eigen::Dynamic> ref_xy_;
   Eigen::VectorXd ref_heading_;
-  std::vector<AugVec> z_;      // solution / guess states z_0..z_N
+  std::vector<Vz> z_;      // solution / guess states z_0..z_N
   std::vector<ControlVec> u_;  // solution / guess controls u_0..u_{N-1}
   double u1_hat_prep_ = 0.0;   // speed reference the preparation linearized with
   bool prepared_ = false;
@@ -179,5 +186,12 @@ class Nmpc {
   NmpcQp qp_;
   NmpcStats stats_;
 };
+
+/// The paper's NMPC (Eq. 1).
+using Nmpc = NmpcT<KinematicModel>;
+/// The NMPC with the wheel-speed loop in its model.
+using WheelLagNmpc = NmpcT<WheelLagModel>;
+extern template class NmpcT<KinematicModel>;
+extern template class NmpcT<WheelLagModel>;
 
 }  // namespace ft

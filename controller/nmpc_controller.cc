@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <type_traits>
 
 namespace ft {
 namespace {
@@ -10,17 +11,27 @@ namespace {
 /// Offset within which the approach from the start pose counts as over [m].
 constexpr double kSettledOffset_m = 0.1;
 
+// The observer's time constant: the model's lag (the paper's model has none; its observer is
+// never read).
+double lagOf(const KinematicModel&) { return 1.0; }
+double lagOf(const WheelLagModel& m) { return m.lag_s(); }
+
 }  // namespace
 
-NmpcController::NmpcController(const KinematicModel& model, const NmpcOptions& options,
-                               const Reference& reference, bool fixed_params,
-                               const LateralIntegralOptions& integral)
+template <class Model>
+NmpcControllerT<Model>::NmpcControllerT(const Model& model, const NmpcOptions& options,
+                                        const Reference& reference, bool fixed_params,
+                                        const LateralIntegralOptions& integral,
+                                        double wheel_observer_gain)
     : nmpc_(model, options),
       reference_(reference),
       fixed_params_(fixed_params),
-      integral_(integral) {}
+      integral_(integral),
+      wheel_observer_(lagOf(model),
+                      options.sample_period_s, wheel_observer_gain) {}
 
-void NmpcController::fillReferences(double t_s) {
+template <class Model>
+void NmpcControllerT<Model>::fillReferences(double t_s) {
   auto& refs = nmpc_.references();
   auto& headings = nmpc_.referenceHeadings();
   const double Ts = nmpc_.options().sample_period_s;
@@ -45,16 +56,23 @@ void NmpcController::fillReferences(double t_s) {
   }
 }
 
-Command NmpcController::feedback(const Estimate& estimate, double t_s) {
+template <class Model>
+Command NmpcControllerT<Model>::feedback(const Estimate& estimate, double t_s) {
   if (!estimate.valid) {
     // The estimator has no heading yet (it needs the tractor to move to see its course): drive
     // straight ahead at the reference's speed rather than steer on a guess, so the time-based
     // reference does not run away meanwhile; the NMPC starts with the first valid estimate.
     health_ = SolverHealth{};
+    wheel_observer_.reset();
     return Command{reference_.at(t_s).speed_mps, 0.0, false};
   }
   const ParamVec p = fixed_params_ ? ParamVec::Ones() : estimate.p;
-  const AugVec z0 = augment(estimate.x, p);
+  typename NmpcT<Model>::Vz z0;
+  if constexpr (std::is_same_v<Model, KinematicModel>) {
+    z0 = augment(estimate.x, p);
+  } else {
+    z0 = Model::state(estimate.x, wheel_observer_.update(estimate.u1_hat_mps), p);
+  }
   if (integral_.gain_1ps > 0.0) {
     const ReferencePoint r = reference_.at(t_s);
     const Eigen::Vector2d n(-std::sin(r.heading_rad), std::cos(r.heading_rad));
@@ -77,6 +95,13 @@ Command NmpcController::feedback(const Estimate& estimate, double t_s) {
     initialized_ = true;
   }
   const Command cmd = nmpc_.feedback(z0, estimate.u1_hat_mps);
+  if constexpr (!std::is_same_v<Model, KinematicModel>) {
+    if (cmd.brake) {
+      wheel_observer_.reset();
+    } else {
+      wheel_observer_.commanded(cmd.u1_mps);
+    }
+  }
   const NmpcStats& s = nmpc_.stats();
   health_.qp_status = static_cast<int>(s.qp_status);
   health_.qp_iterations = s.qp_iterations;
@@ -92,10 +117,14 @@ Command NmpcController::feedback(const Estimate& estimate, double t_s) {
   return cmd;
 }
 
-void NmpcController::prepare(double t_next_s) {
+template <class Model>
+void NmpcControllerT<Model>::prepare(double t_next_s) {
   fillReferences(t_next_s);
   nmpc_.prepare(true);
 }
+
+template class NmpcControllerT<KinematicModel>;
+template class NmpcControllerT<WheelLagModel>;
 
 NmpcOptions nmpcOptionsFrom(const ScenarioReader& sc) {
   NmpcOptions o;
@@ -161,6 +190,8 @@ ControllerComponent nmpcComponent() {
     integer("nmpc.max_qp_iterations", 400, closed(1, 10000), "iteration limit of the QP solver in one sample (at N = 30 a run's start takes up to 121-159)"),
     real("nmpc.lateral_integral_gain_1ps", "1/s", 0.0, closed(0, 10), "offset-free tracking: gain k_i of the estimated lateral offset's integral that shifts the references sideways; 0 = off (the paper's)"),
     real("nmpc.lateral_integral_max_m", "m", 0.3, closed(0, 5), "offset-free tracking: bound of the references' sideways shift"),
+    real("nmpc.wheel_observer_gain", "", 1.0, aboveUpTo(0, 1), "the wheel-speed loop in the prediction model: gain L by which a wheel-speed reading corrects the lag's prediction of v_0"),
+    real("nmpc.wheel_lag_s", "s", 0.0, closed(0, 10), "the wheel-speed loop in the prediction model: time constant tau of the delivered wheel speed v' = (u1 - v)/tau, v_0 the estimator's wheel speed; 0 = Eq. 1's wheel speed as commanded (the paper's)"),
   };
   // clang-format on
   // What `fieldtrack tune` searches: the input weights and the path frame's lateral factor
@@ -173,8 +204,14 @@ ControllerComponent nmpcComponent() {
     LateralIntegralOptions integral;
     integral.gain_1ps = sc.getDouble("nmpc.lateral_integral_gain_1ps");
     integral.max_shift_m = sc.getDouble("nmpc.lateral_integral_max_m");
+    const double lag_s = sc.getDouble("nmpc.wheel_lag_s");
+    if (lag_s > 0.0) {
+      return std::make_unique<NmpcControllerT<WheelLagModel>>(
+          WheelLagModel(ctx.model.wheelbase_m(), lag_s), nmpcOptionsFrom(sc), ctx.reference,
+          ctx.fixed_params, integral, sc.getDouble("nmpc.wheel_observer_gain"));
+    }
     return std::make_unique<NmpcController>(ctx.model, nmpcOptionsFrom(sc), ctx.reference,
-                                            ctx.fixed_params, integral);
+                                            ctx.fixed_params, integral, sc.getDouble("nmpc.wheel_observer_gain"));
   };
   return c;
 }

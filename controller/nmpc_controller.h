@@ -25,12 +25,17 @@ struct LateralIntegralOptions {
   double max_shift_m = 0.3;  ///< bound of the reference shift k_i I [m], >= 0
 };
 
-class NmpcController final : public Controller {
+/// On Model = WheelLagModel the estimate's wheel speed of the interval just ended is the
+/// delivered wheel speed v_0.
+template <class Model>
+class NmpcControllerT final : public Controller {
  public:
   /// @param fixed_params use kappa = mu = 1 whatever the estimate says (the ablation).
-  NmpcController(const KinematicModel& model, const NmpcOptions& options,
-                 const Reference& reference, bool fixed_params,
-                 const LateralIntegralOptions& integral = LateralIntegralOptions{});
+  /// @param wheel_observer_gain L of the WheelSpeedObserver that gives v_0 (WheelLagModel only).
+  NmpcControllerT(const Model& model, const NmpcOptions& options, const Reference& reference,
+                  bool fixed_params,
+                  const LateralIntegralOptions& integral = LateralIntegralOptions{},
+                  double wheel_observer_gain = 1.0);
 
   std::string name() const override { return "nmpc"; }
   Command feedback(const Estimate& estimate, double t_s) override;
@@ -38,20 +43,25 @@ class NmpcController final : public Controller {
   bool hasPhases() const override { return true; }
   SolverHealth health() const override { return health_; }
 
-  const Nmpc& nmpc() const { return nmpc_; }
+  const NmpcT<Model>& nmpc() const { return nmpc_; }
 
  private:
   void fillReferences(double t_s);
 
-  Nmpc nmpc_;
+  NmpcT<Model> nmpc_;
   const Reference& reference_;
   bool fixed_params_;
   LateralIntegralOptions integral_;
   Eigen::Vector2d shift_W_m_ = Eigen::Vector2d::Zero();  // S: the references' shift in W [m]
+  WheelSpeedObserver wheel_observer_;  // v_0 (WheelLagModel only)
   bool initialized_ = false;
   bool settled_ = false;  // the approach is over: the integral may start
   SolverHealth health_;
 };
+
+using NmpcController = NmpcControllerT<KinematicModel>;
+extern template class NmpcControllerT<KinematicModel>;
+extern template class NmpcControllerT<WheelLagModel>;
 
 /// The NMPC's options from the scenario (nmpc.*, Ts). Throws ScenarioError naming the key when the
 /// speed bounds cross.

@@ -163,6 +163,35 @@ TEST(ClosedLoopFieldtrackTest, TheLateralWeightFactorLowersTheErrorOnStripsAndTu
   EXPECT_GE(turns_better, 6);
 }
 
+// The wheel-speed loop in the NMPC's model (nmpc.wheel_lag_s = 0.6 s, the observer's gain 0.3),
+// with the weights `fieldtrack tune` gives it from the stack's with the baselines' budget, against
+// the stack's NMPC on Eq. 1 with the weights the same procedure gave that model: better on the
+// strips and on the turns on at least 6 of 8 seeds each (over 60 seeds of a batch, docs/results.md:
+// 57 and 57).
+TEST(ClosedLoopFieldtrackTest, TheWheelSpeedLoopInTheModelLowersTheErrorOnStripsAndTurns) {
+  const std::vector<std::pair<std::string, std::string>> lag = {
+      {"nmpc.wheel_lag_s", "0.6"},        {"nmpc.wheel_observer_gain", "0.3"},
+      {"nmpc.weight_u1", "0.883883"},     {"nmpc.weight_u2", "0.3125"},
+      {"nmpc.lateral_weight_factor", "5.65685"}};
+  std::vector<double> strips_eq1, strips_lag, turns_eq1, turns_lag;
+  int strips_better = 0, turns_better = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const RunMetrics eq1 = runScenario(scenario("fieldtrack", seed)).metrics;
+    const RunMetrics with_lag = runScenario(scenario("fieldtrack", seed, lag)).metrics;
+    strips_eq1.push_back(eq1.time_error_true.strips.mean);
+    strips_lag.push_back(with_lag.time_error_true.strips.mean);
+    turns_eq1.push_back(eq1.time_error_true.headlands.mean);
+    turns_lag.push_back(with_lag.time_error_true.headlands.mean);
+    strips_better += strips_lag.back() < strips_eq1.back() ? 1 : 0;
+    turns_better += turns_lag.back() < turns_eq1.back() ? 1 : 0;
+  }
+  std::printf("strips Eq. 1:%s\nstrips lag:%s\nturns Eq. 1:%s\nturns lag:%s\n",
+              list(strips_eq1).c_str(), list(strips_lag).c_str(), list(turns_eq1).c_str(),
+              list(turns_lag).c_str());
+  EXPECT_GE(strips_better, 6);
+  EXPECT_GE(turns_better, 6);
+}
+
 // Mud (four-wheel drive), every controller on the fieldtrack stack: the MHE-NMPC, tuned on the
 // paper field, against pure pursuit tuned on mud by `fieldtrack tune` with the same budget (the
 // gains docs/results.md gives). The NMPC is better on the strips on at least 6 of 8 seeds and its
