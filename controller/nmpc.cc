@@ -286,7 +286,7 @@ Command NmpcT<Model>::feedback(const Vz& z0, double u1_hat_mps) {
 
 template <class Model>
 double NmpcT<Model>::simulatedCost(const Vz& z0, double u1_hat_mps,
-                           const std::vector<ControlVec>& u) const {
+                                   const std::vector<ControlVec>& u) const {
   Vz z = z0;
   double cost = 0.0, slack = 0.0;
   auto positionCost = [&](int i) {
@@ -309,7 +309,8 @@ double NmpcT<Model>::simulatedCost(const Vz& z0, double u1_hat_mps,
 }
 
 template <class Model>
-int NmpcT<Model>::solveToConvergence(const Vz& z0, double u1_hat_mps, int max_iterations, double tol) {
+int NmpcT<Model>::solveToConvergence(const Vz& z0, double u1_hat_mps, int max_iterations,
+                                     double tol) {
   u1_hat_prep_ = u1_hat_mps;
   stats_.safe_stop = false;
   expansion_pending_ = false;  // the rollout below sets the states

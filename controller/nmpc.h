@@ -26,11 +26,11 @@
 
 #include <vector>
 
+#include "controller/wheel_lag_model.h"
 #include "engine/ocp/condensing.h"
 #include "engine/ocp/qp_solver.h"
 #include "engine/ocp/rk4_sensitivity.h"
 #include "engine/types.h"
-#include "controller/wheel_lag_model.h"
 #include "vehicle/kinematic_model.h"
 
 namespace ft {
@@ -63,7 +63,7 @@ struct NmpcOptions {
   /// QP iteration cap [-]. Each active bound is an iteration of about 0.5 us; at N = 30 the
   /// catch-up at a run's start holds up to about 60 of them and takes up to 159 iterations.
   int max_qp_iterations = 400;
-  int max_failures = 15;             ///< failed samples in a row before the safe stop [-]
+  int max_failures = 15;  ///< failed samples in a row before the safe stop [-]
 };
 
 /// Solver health of the last feedback phase.
@@ -170,7 +170,7 @@ class NmpcT {
 
   Eigen::Matrix<double, 2, Eigen::Dynamic> ref_xy_;
   Eigen::VectorXd ref_heading_;
-  std::vector<Vz> z_;      // solution / guess states z_0..z_N
+  std::vector<Vz> z_;          // solution / guess states z_0..z_N
   std::vector<ControlVec> u_;  // solution / guess controls u_0..u_{N-1}
   double u1_hat_prep_ = 0.0;   // speed reference the preparation linearized with
   bool prepared_ = false;

@@ -27,8 +27,7 @@ NmpcControllerT<Model>::NmpcControllerT(const Model& model, const NmpcOptions& o
       reference_(reference),
       fixed_params_(fixed_params),
       integral_(integral),
-      wheel_observer_(lagOf(model),
-                      options.sample_period_s, wheel_observer_gain) {}
+      wheel_observer_(lagOf(model), options.sample_period_s, wheel_observer_gain) {}
 
 template <class Model>
 void NmpcControllerT<Model>::fillReferences(double t_s) {
@@ -211,7 +210,8 @@ ControllerComponent nmpcComponent() {
           ctx.fixed_params, integral, sc.getDouble("nmpc.wheel_observer_gain"));
     }
     return std::make_unique<NmpcController>(ctx.model, nmpcOptionsFrom(sc), ctx.reference,
-                                            ctx.fixed_params, integral, sc.getDouble("nmpc.wheel_observer_gain"));
+                                            ctx.fixed_params, integral,
+                                            sc.getDouble("nmpc.wheel_observer_gain"));
   };
   return c;
 }

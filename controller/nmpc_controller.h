@@ -53,7 +53,7 @@ class NmpcControllerT final : public Controller {
   bool fixed_params_;
   LateralIntegralOptions integral_;
   Eigen::Vector2d shift_W_m_ = Eigen::Vector2d::Zero();  // S: the references' shift in W [m]
-  WheelSpeedObserver wheel_observer_;  // v_0 (WheelLagModel only)
+  WheelSpeedObserver wheel_observer_;                    // v_0 (WheelLagModel only)
   bool initialized_ = false;
   bool settled_ = false;  // the approach is over: the integral may start
   SolverHealth health_;

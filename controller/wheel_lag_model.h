@@ -35,7 +35,8 @@ class WheelLagModel {
   using Vz = Eigen::Matrix<double, kStates, 1>;
   using Ms = Eigen::Matrix<double, kStates, kStates + kControls, Eigen::RowMajor>;
 
-  /// @param wheelbase_m l [m], > 0.  @param lag_s tau, the wheel-speed loop's time constant [s], > 0.
+  /// @param wheelbase_m l [m], > 0.
+  /// @param lag_s tau, the wheel-speed loop's time constant [s], > 0.
   WheelLagModel(double wheelbase_m, double lag_s)
       : inv_l_(1.0 / wheelbase_m), inv_tau_(1.0 / lag_s) {}
 
@@ -73,10 +74,9 @@ class WheelLagModel {
                    (w * cb) * S.row(LagIx::kappa);
     K.row(Ix::y) = (v * cb) * S.row(Ix::beta) + (kappa * sb) * S.row(LagIx::v) +
                    (w * sb) * S.row(LagIx::kappa);
-    K.row(Ix::beta) = (v * mu * sec2 * inv_l_) * S.row(Ix::delta) +
-                      (kappa * t * inv_l_) * S.row(LagIx::v) +
-                      (w * t * inv_l_) * S.row(LagIx::kappa) +
-                      (v * delta * sec2 * inv_l_) * S.row(LagIx::mu);
+    K.row(Ix::beta) =
+        (v * mu * sec2 * inv_l_) * S.row(Ix::delta) + (kappa * t * inv_l_) * S.row(LagIx::v) +
+        (w * t * inv_l_) * S.row(LagIx::kappa) + (v * delta * sec2 * inv_l_) * S.row(LagIx::mu);
     K.row(Ix::delta).setZero();
     K(Ix::delta, c_u2) = 1.0;
     K.row(LagIx::v) = (-inv_tau_) * S.row(LagIx::v);
