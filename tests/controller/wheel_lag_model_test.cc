@@ -36,20 +36,19 @@ TEST(WheelLagModel, TheSensitivitiesAreThoseOfTheDiscreteMap) {
   Eigen::Matrix<double, 7, 2> B;
   F.integrate(z, u, z_next, A, B);
   EXPECT_LT((z_next - F.integrate(z, u)).norm(), 1e-14);
+  // Column c of [A B] against the central difference of F in (z, u) entry c.
+  Eigen::Matrix<double, 7, 9> AB;
+  AB << A, B;
   constexpr double h = 1e-6;
-  for (int c = 0; c < 7; ++c) {
-    Vz zp = z, zm = z;
-    zp(c) += h;
-    zm(c) -= h;
-    const Vz d = (F.integrate(zp, u) - F.integrate(zm, u)) / (2 * h);
-    for (int r = 0; r < 7; ++r) EXPECT_NEAR(A(r, c), d(r), 1e-7) << "A(" << r << ", " << c << ")";
-  }
-  for (int c = 0; c < 2; ++c) {
-    ControlVec up = u, um = u;
-    up(c) += h;
-    um(c) -= h;
-    const Vz d = (F.integrate(z, up) - F.integrate(z, um)) / (2 * h);
-    for (int r = 0; r < 7; ++r) EXPECT_NEAR(B(r, c), d(r), 1e-7) << "B(" << r << ", " << c << ")";
+  for (int c = 0; c < 9; ++c) {
+    Eigen::Matrix<double, 9, 1> step = Eigen::Matrix<double, 9, 1>::Zero();
+    step(c) = h;
+    auto at = [&](double sign) {
+      return F.integrate(z + sign * step.head<7>(), u + sign * step.tail<2>());
+    };
+    const Vz d = (at(1.0) - at(-1.0)) / (2 * h);
+    for (int r = 0; r < 7; ++r)
+      EXPECT_NEAR(AB(r, c), d(r), 1e-7) << "[A B](" << r << ", " << c << ")";
   }
   // The wheel speed reaches toward the command by 1 - exp(-Ts / tau) (RK4's error aside).
   const double a = std::exp(-0.2 / 0.6);
