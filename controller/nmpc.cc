@@ -144,16 +144,9 @@ void NmpcT<Model>::expandStates() {
   if (!expansion_pending_) return;
   expansion_pending_ = false;
   for (int i = 1; i <= N_; ++i) {
-    // expansionRow() for the six rows at once, each row's sum written as the same expression,
-    // so that a compiler that contracts it into fused multiply-adds does so in both.
-    const double* G = cond_.G(i).data();
-    const int cols = cond_.uColumn(i);
-    double s[NZ] = {};
-    for (int c = 0; c < cols; ++c) {
-      const double wc = w_(c);
-      for (int r = 0; r < NZ; ++r) s[r] = G[NZ * c + r] * wc + s[r];
-    }
-    for (int r = 0; r < NZ; ++r) z_[i](r) = z_[i](r) + s[r];
+    // Every row at once, each row's sum the expression of expansionRow(), so that a compiler
+    // that contracts it into fused multiply-adds does so in both.
+    cond_.addExpansion(i, w_, z_[i]);
     z_[i] += cond_.e(i);
   }
 }

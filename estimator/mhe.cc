@@ -72,7 +72,7 @@ void Mhe::start(const AugVec& z_guess, const AugVec& z_prior, const MatZZ& prior
 void Mhe::applyStep() {
   if (!step_pending_) return;
   for (int j = 0; j <= N_; ++j) {
-    z_[j].noalias() += cond_.G(j) * w_;
+    cond_.addExpansion(j, w_, z_[j]);
     z_[j] += cond_.e(j);
   }
   for (int i = 0; i < N_; ++i) u_[i] += w_.segment<kNu>(cond_.uColumn(i));

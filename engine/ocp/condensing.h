@@ -211,6 +211,21 @@ class Condensing {
     }
   }
 
+  /// z += G_i w over G_i's nonzero columns [0, uColumn(i)): each row's sum taken in column
+  /// order from +0 and then added to z, the order of Eigen's product `z.noalias() += G_i * w`
+  /// (its zero columns would add zero products), so the expansion has the product's bits in a
+  /// build without fused multiply-adds, at the cost of the staircase's columns only.
+  void addExpansion(int i, const Eigen::VectorXd& w, Vz& z) const {
+    const double* G = G_[i].data();
+    const int cols = uColumn(i);
+    double s[NZ] = {};
+    for (int c = 0; c < cols; ++c) {
+      const double wc = w(c);
+      for (int r = 0; r < NZ; ++r) s[r] = G[NZ * c + r] * wc + s[r];
+    }
+    for (int r = 0; r < NZ; ++r) z(r) = z(r) + s[r];
+  }
+
   /// Gather H on the four-lane kernels where the CPU has AVX2 (the default; the same bits as the
   /// two-lane ones, dispatched_kernels.h) or, with false, on the two-lane kernels.
   void setAvx2Kernels(bool on) { avx2_kernels_ = on; }
