@@ -144,11 +144,14 @@ class Condensing {
       for (int r = 0; r < MaxRows; ++r) {
         const Vz row = Rz.row(r).transpose();
         double* __restrict out = Jt_.col(MaxRows * i + r).data();
-        // A row that reads one state (a position, an angle) is a scaled row of G_i: the dot
-        // product with its zeros gives the same number.
-        int nonzeros = 0, last = 0;
+        // A row that reads one state (a position, an angle) is a scaled row of G_i, one that
+        // reads two (a GPS fix through the heading, a position in the path frame) the sum of
+        // two: the dot product with its zeros gives the same number, since in any order of
+        // summation the zero products leave the two nonzero ones to one rounded sum.
+        int nonzeros = 0, first = 0, last = 0;
         for (int l = 0; l < NZ; ++l) {
           if (row(l) != 0.0) {
+            if (nonzeros == 0) first = l;
             ++nonzeros;
             last = l;
           }
@@ -159,6 +162,9 @@ class Condensing {
         } else if (nonzeros == 1) {
           const double v = row(last);
           for (int c = 0; c < k; ++c) out[c] = v * G[NZ * c + last];
+        } else if (nonzeros == 2) {
+          const double a = row(first), b = row(last);
+          for (int c = 0; c < k; ++c) out[c] = a * G[NZ * c + first] + b * G[NZ * c + last];
         } else {
           for (int c = 0; c < k; ++c) out[c] = row.dot(G_[i].col(c));
         }
