@@ -57,12 +57,16 @@ TEST(Condensing, HessianAndGradientEqualThoseOfTheUncondensedLeastSquares) {
     const Eigen::VectorXd g = J.transpose() * r0;
     EXPECT_LT((H - c.H()).cwiseAbs().maxCoeff(), kTol * (1 + H.cwiseAbs().maxCoeff())) << N;
     EXPECT_LT((g - c.g()).cwiseAbs().maxCoeff(), kTol * (1 + g.cwiseAbs().maxCoeff())) << N;
-    // dz_i = G_i w + e_i reproduces the recursion for a random w.
+    // dz_i = G_i w + e_i, by the product and by addExpansion(), reproduces the recursion for a
+    // random w.
     Eigen::VectorXd w(nw);
     for (int j = 0; j < nw; ++j) w(j) = rng.uniform(-1, 1);
     Eigen::Matrix<double, NZ, 1> dz = w.head<NZ>();
     for (int i = 0; i <= N; ++i) {
       EXPECT_LT((c.G(i) * w + c.e(i) - dz).norm(), kTol);
+      Eigen::Matrix<double, NZ, 1> expanded = c.e(i);
+      c.addExpansion(i, w, expanded);
+      EXPECT_LT((expanded - dz).norm(), kTol);
       if (i < N) dz = c.A(i) * dz + c.B(i) * w.segment<NU>(c.uColumn(i)) + c.c(i);
     }
   }
@@ -129,6 +133,7 @@ TEST(Condensing, StructuredRowsAndTheFixedInitialStateGiveTheSameQp) {
   for (int i = 0; i <= N; ++i) {
     fill(c.Rz(i));
     c.Rz(i).row(0) = rng.uniform(0.5, 2) * Eigen::Matrix<double, 1, NZ>::Unit(i % NZ);
+    c.Rz(i)(1, (i + 1) % NZ) = 0.0;  // a row that reads two states
     if (i % 2 == 1) c.Rz(i).row(R - 1).setZero();
     fill(c.r0(i));
   }
