@@ -190,7 +190,7 @@ ControllerComponent nmpcComponent() {
     real("nmpc.lateral_integral_gain_1ps", "1/s", 0.0, closed(0, 10), "offset-free tracking: gain k_i of the estimated lateral offset's integral that shifts the references sideways; 0 = off (the paper's)"),
     real("nmpc.lateral_integral_max_m", "m", 0.3, closed(0, 5), "offset-free tracking: bound of the references' sideways shift"),
     real("nmpc.wheel_observer_gain", "", 1.0, aboveUpTo(0, 1), "the wheel-speed loop in the prediction model: gain L by which a wheel-speed reading corrects the lag's prediction of v_0"),
-    real("nmpc.wheel_lag_s", "s", 0.0, closed(0, 10), "the wheel-speed loop in the prediction model: time constant tau of the delivered wheel speed v' = (u1 - v)/tau, v_0 the estimator's wheel speed; 0 = Eq. 1's wheel speed as commanded (the paper's)"),
+    real("nmpc.wheel_lag_s", "s", 0.0, closed(0, 10), "the wheel-speed loop in the prediction model: time constant tau of the delivered wheel speed v' = (u1 - v)/tau, v_0 from the wheel-speed observer; 0 = Eq. 1's wheel speed as commanded (the paper's)"),
   };
   // clang-format on
   // What `fieldtrack tune` searches: the input weights and the path frame's lateral factor

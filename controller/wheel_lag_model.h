@@ -8,8 +8,8 @@
 //   x' = kappa v cos(beta)     y' = kappa v sin(beta)     beta' = kappa v tan(mu delta) / l
 //   delta' = u2     v' = (u1 - v) / tau     kappa' = mu' = 0
 //
-// on z = (x, y, beta, delta, v, kappa, mu). The feedback phase embeds v_0 = the estimator's
-// wheel speed of the interval just ended, like x_0. SI units; the frames of engine/types.h.
+// on z = (x, y, beta, delta, v, kappa, mu). The feedback phase embeds v_0, the WheelSpeedObserver's
+// estimate from the wheel-speed readings, like x_0. SI units; the frames of engine/types.h.
 
 #include <Eigen/Core>
 
