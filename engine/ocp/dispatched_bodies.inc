@@ -6,10 +6,21 @@
 
 inline bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double tolerance,
                                double* L, std::ptrdiff_t ld, double* J0, std::ptrdiff_t ldj,
-                               double* J0t, std::ptrdiff_t ldt) {
+                               double* J0t, std::ptrdiff_t ldt, double* j0_squared_norm) {
   // Column k of L is column k of H less the combination of the previous columns with the
   // weights L(k, 0..k-1), taken four columns at a time as elementwise updates over contiguous
   // columns (vectorized without reassociating any sum), then scaled.
+  //
+  // Row k of L^{-1} is (e_k' - sum_{j<k} L(k, j) row j of L^{-1}) / L(k, k), so column k of J0
+  // is the same combination of the previous (contiguous) columns of J0, again four at a time. It
+  // reads only row k of L's first k + 1 columns, so it is computed right after column k of L:
+  // the two chains of dependent operations (each column of L waits for the square root and the
+  // division of the one before) then overlap in the processor instead of running one after the
+  // other, with every entry's operations unchanged. Row k of J0' is written as column k of J0 is
+  // finished, and its squares are summed into four partial sums by the entry's row modulo four
+  // (independent chains of additions; scalar code, so both paths sum alike). Below the diagonal
+  // J0 and above it J0' hold zeros from construction: nothing ever writes there (any n).
+  double sq[4] = {0.0, 0.0, 0.0, 0.0};
   for (int k = 0; k < n; ++k) {
     double* __restrict y = L + k * ld;
     const double* h = H + k * ldh;
@@ -33,31 +44,39 @@ inline bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, doubl
     const double inv = 1.0 / lkk;
     y[k] = lkk;
     K::scale(y, inv, k + 1, n);
-  }
 
-  // Row k of L^{-1} is (e_k' - sum_{j<k} L(k, j) row j of L^{-1}) / L(k, k), so column k of J0
-  // is the same combination of the previous (contiguous) columns of J0, again four at a time.
-  // Row k of J0' is written as column k of J0 is finished. Below the diagonal J0 and above it
-  // J0' hold zeros from construction: nothing ever writes there (any n).
-  for (int k = 0; k < n; ++k) {
-    double* __restrict y = J0 + k * ldj;
-    for (int i = 0; i < k; ++i) y[i] = 0.0;
-    int j = 0;
+    double* __restrict z = J0 + k * ldj;
+    for (int i = 0; i < k; ++i) z[i] = 0.0;
+    j = 0;
     for (; j + 4 <= k; j += 4) {
       const double* __restrict c0 = J0 + j * ldj;
       const double* __restrict c1 = c0 + ldj;
       const double* __restrict c2 = c1 + ldj;
       const double* __restrict c3 = c2 + ldj;
-      K::subCombination4(y, c0, c1, c2, c3, L[k + j * ld], L[k + (j + 1) * ld],
+      K::subCombination4(z, c0, c1, c2, c3, L[k + j * ld], L[k + (j + 1) * ld],
                          L[k + (j + 2) * ld], L[k + (j + 3) * ld], 0, j + 4);
     }
-    for (; j < k; ++j) K::subScaled(y, J0 + j * ldj, L[k + j * ld], 0, j + 1);
-    const double inv = 1.0 / L[k + k * ld];
-    K::scale(y, inv, 0, k);
-    y[k] = inv;
+    for (; j < k; ++j) K::subScaled(z, J0 + j * ldj, L[k + j * ld], 0, j + 1);
+    K::scale(z, inv, 0, k);
+    z[k] = inv;
     double* t = J0t + k;
-    for (int i = 0; i <= k; ++i) t[i * ldt] = y[i];
+    int i = 0;
+    for (; i + 4 <= k + 1; i += 4) {
+      t[i * ldt] = z[i];
+      t[(i + 1) * ldt] = z[i + 1];
+      t[(i + 2) * ldt] = z[i + 2];
+      t[(i + 3) * ldt] = z[i + 3];
+      sq[0] += z[i] * z[i];
+      sq[1] += z[i + 1] * z[i + 1];
+      sq[2] += z[i + 2] * z[i + 2];
+      sq[3] += z[i + 3] * z[i + 3];
+    }
+    for (; i <= k; ++i) {
+      t[i * ldt] = z[i];
+      sq[i % 4] += z[i] * z[i];
+    }
   }
+  *j0_squared_norm = (sq[0] + sq[1]) + (sq[2] + sq[3]);
   return true;
 }
 

@@ -122,14 +122,16 @@ bool avx2Available() {
 
 bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double tolerance, double* L,
                         std::ptrdiff_t ld, double* J0, std::ptrdiff_t ldj, double* J0t,
-                        std::ptrdiff_t ldt, bool avx2) {
+                        std::ptrdiff_t ldt, double* j0_squared_norm, bool avx2) {
 #if FT_AVX2_KERNELS
   if (avx2 && avx2Available()) {
-    return avx2::choleskyAndInverse(H, ldh, n, tolerance, L, ld, J0, ldj, J0t, ldt);
+    return avx2::choleskyAndInverse(H, ldh, n, tolerance, L, ld, J0, ldj, J0t, ldt,
+                                     j0_squared_norm);
   }
 #endif
   (void)avx2;
-  return baseline::choleskyAndInverse(H, ldh, n, tolerance, L, ld, J0, ldj, J0t, ldt);
+  return baseline::choleskyAndInverse(H, ldh, n, tolerance, L, ld, J0, ldj, J0t, ldt,
+                                       j0_squared_norm);
 }
 
 void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int rows_per_node, int nz,

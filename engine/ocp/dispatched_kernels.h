@@ -16,11 +16,13 @@ bool avx2Available();
 
 /// Left-looking Cholesky H = L L' of the n x n lower triangle of H, then J0 = L^{-T} and its
 /// transpose J0t (column-major, leading dimensions ldh, ld, ldj, ldt; J0's lower and J0t's upper
-/// triangle are not written). Returns false at the first pivot that is not above `tolerance`
-/// times its diagonal entry of H, with nothing after that pivot written.
+/// triangle are not written), and the sum of J0's squared entries (its Frobenius norm squared;
+/// both paths sum them in the same order). Returns false at the first pivot that is not above
+/// `tolerance` times its diagonal entry of H, with none of the columns of L, J0 and rows of J0t
+/// from that pivot's on written and the sum not set.
 bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double tolerance, double* L,
                         std::ptrdiff_t ld, double* J0, std::ptrdiff_t ldj, double* J0t,
-                        std::ptrdiff_t ldt, bool avx2 = true);
+                        std::ptrdiff_t ldt, double* j0_squared_norm, bool avx2 = true);
 
 /// Columns [first_column, nw) of the lower triangle of H = J' J, where J has `rows` rows, stored
 /// transposed (Jt, column r is row r of J, leading dimension ld), and row r is zero past its first

@@ -67,16 +67,26 @@ Givens makeGivens(double a, double b) {
 /// Whether every entry of M is finite: a NaN or an Inf turns x * 0 into a NaN. Two lanes at a
 /// time and no early exit, a fraction of the cost of a scalar test per entry.
 bool allFinite(const Eigen::Ref<const Eigen::MatrixXd>& M) {
+  // x * 0 is NaN exactly when x is not finite, and a NaN stays in a sum. Four accumulators of
+  // two lanes keep the additions in independent chains (one chain waits for each addition's
+  // latency); the answer does not depend on the order.
   using Lane = Eigen::Array2d;
-  Lane acc = Lane::Zero();
+  Lane a0 = Lane::Zero(), a1 = Lane::Zero(), a2 = Lane::Zero(), a3 = Lane::Zero();
   double tail = 0.0;
   const int rows = static_cast<int>(M.rows());
   for (int j = 0; j < M.cols(); ++j) {
     const double* c = M.data() + j * M.outerStride();
     int i = 0;
-    for (; i + 2 <= rows; i += 2) acc += Eigen::Map<const Lane>(c + i) * 0.0;
+    for (; i + 8 <= rows; i += 8) {
+      a0 += Eigen::Map<const Lane>(c + i) * 0.0;
+      a1 += Eigen::Map<const Lane>(c + i + 2) * 0.0;
+      a2 += Eigen::Map<const Lane>(c + i + 4) * 0.0;
+      a3 += Eigen::Map<const Lane>(c + i + 6) * 0.0;
+    }
+    for (; i + 2 <= rows; i += 2) a0 += Eigen::Map<const Lane>(c + i) * 0.0;
     for (; i < rows; ++i) tail += c[i] * 0.0;
   }
+  const Lane acc = (a0 + a1) + (a2 + a3);
   return acc(0) == 0.0 && acc(1) == 0.0 && tail == 0.0;
 }
 
@@ -145,12 +155,13 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   if (n_ != n) return stats_.status = QpStatus::kInvalidDimensions;
   if (!allFinite(H)) return stats_.status = QpStatus::kNonFinite;
 
-  // H = L L' (left-looking Cholesky) and J0 = L^{-T} (dispatched_kernels.h).
+  // H = L L' (left-looking Cholesky), J0 = L^{-T} and ||J0||_F^2 (dispatched_kernels.h).
+  double j0_squared_norm = 0.0;
   const bool ok = kernels::choleskyAndInverse(
       H.data(), H.outerStride(), n, opts_.positive_definite_tolerance, L_.data(), L_.rows(),
-      J0_.data(), J0_.rows(), J0t_.data(), J0t_.rows(), opts_.avx2_kernels);
+      J0_.data(), J0_.rows(), J0t_.data(), J0t_.rows(), &j0_squared_norm, opts_.avx2_kernels);
   if (!ok) return stats_.status = QpStatus::kNotConvex;
-  j0_frobenius_ = J0_.topLeftCorner(n, n).norm();
+  j0_frobenius_ = std::sqrt(j0_squared_norm);
   factorized_ = true;
   return stats_.status = QpStatus::kOptimal;
 }

@@ -373,6 +373,69 @@ TEST(DenseQpSolver, TheAvx2KernelsGiveTheBaselineKernelsBits) {
   EXPECT_GT(compared, 50);
 }
 
+/// A random symmetric positive definite n x n matrix, eigenvalues from 1 to 1e4.
+Eigen::MatrixXd randomSpd(RandomStream& rng, int n) {
+  Eigen::MatrixXd M(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) M(i, j) = rng.uniform(-1.0, 1.0);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(M);
+  const Eigen::MatrixXd Q = qr.householderQ();
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) d(i) = std::pow(10.0, 4.0 * rng.uniform(0.0, 1.0));
+  return Q * d.asDiagonal() * Q.transpose();
+}
+
+TEST(DenseQpKernels, TheFactorizationGivesJ0AndItsSquaredNormAlikeOnBothPaths) {
+  // choleskyAndInverse: H = L L', J0 = L^{-T}, J0t = J0' and ||J0||_F^2, every size (the
+  // remainders of four lanes and of the squares' four partial sums), the two paths bit for bit.
+  for (int n = 1; n <= 40; ++n) {
+    RandomStream rng(kSeed, "qp/kernels/" + std::to_string(n));
+    const Eigen::MatrixXd H = randomSpd(rng, n);
+    Eigen::MatrixXd L[2], J0[2], J0t[2];
+    double sq[2] = {-1.0, -1.0};
+    for (int path = 0; path < 2; ++path) {
+      L[path] = Eigen::MatrixXd::Zero(n, n);
+      J0[path] = Eigen::MatrixXd::Zero(n, n);
+      J0t[path] = Eigen::MatrixXd::Zero(n, n);
+      ASSERT_TRUE(kernels::choleskyAndInverse(H.data(), n, n, 1e-14, L[path].data(), n,
+                                              J0[path].data(), n, J0t[path].data(), n, &sq[path],
+                                              path == 1))
+          << "n = " << n;
+    }
+    const Eigen::MatrixXd Ll = L[0].triangularView<Eigen::Lower>();
+    EXPECT_LT((Ll * Ll.transpose() - H).norm(), 1e-12 * H.norm()) << "n = " << n;
+    EXPECT_LT((J0[0].transpose() * Ll - Eigen::MatrixXd::Identity(n, n)).norm(), 1e-10)
+        << "n = " << n;
+    EXPECT_EQ(J0t[0], J0[0].transpose()) << "n = " << n;
+    const double expected = J0[0].squaredNorm();
+    EXPECT_NEAR(sq[0], expected, 1e-14 * n * expected) << "n = " << n;
+    if (!kernels::avx2Available()) continue;
+    EXPECT_EQ(L[1], L[0]) << "n = " << n;
+    EXPECT_EQ(J0[1], J0[0]) << "n = " << n;
+    EXPECT_EQ(J0t[1], J0t[0]) << "n = " << n;
+    EXPECT_EQ(sq[1], sq[0]) << "n = " << n;
+  }
+}
+
+TEST(DenseQpSolver, ANonFiniteEntryAnywhereInTheHessianIsReported) {
+  // The finiteness check runs over H's columns in blocks of eight, then of two, then one entry:
+  // sizes with each remainder, and a NaN or an infinity at every position.
+  for (const int n : {1, 3, 8, 11, 17}) {
+    DenseQpSolver solver(n, 0);
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        for (const double bad : {kNaN, kInf, -kInf}) {
+          Eigen::MatrixXd H = Eigen::MatrixXd::Identity(n, n);
+          H(i, j) = bad;
+          EXPECT_EQ(solver.factorize(H), QpStatus::kNonFinite)
+              << "n = " << n << ", H(" << i << ", " << j << ") = " << bad;
+        }
+      }
+    }
+    EXPECT_EQ(solver.factorize(Eigen::MatrixXd::Identity(n, n)), QpStatus::kOptimal);
+  }
+}
+
 /// One row over two variables in a box, for the row data's shape check.
 struct BoxProblemForRows {
   Eigen::MatrixXd H = Eigen::MatrixXd::Identity(2, 2);
