@@ -104,3 +104,23 @@ inline void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows,
     }
   }
 }
+
+inline void triangularTimes(const double* M, std::ptrdiff_t ld, int n, const double* v, double* out,
+                            bool lower, int first) {
+  // Columns four at a time as elementwise updates over the rows where any of them is nonzero
+  // (rows j..n-1 of a lower triangle, 0..j+3 of an upper one; the zeros of the other triangle
+  // are stored), each row's sum from +0; a v known to be zero before `first` skips the groups of
+  // four before the one holding `first` (they would add zero products to sums that start at +0).
+  double* __restrict y = out;
+  for (int i = 0; i < n; ++i) y[i] = 0.0;
+  int j = first / 4 * 4;
+  for (; j + 4 <= n; j += 4) {
+    const double* __restrict c0 = M + j * ld;
+    const double* __restrict c1 = c0 + ld;
+    const double* __restrict c2 = c1 + ld;
+    const double* __restrict c3 = c2 + ld;
+    K::addCombination4(y, c0, c1, c2, c3, v[j], v[j + 1], v[j + 2], v[j + 3], lower ? j : 0,
+                       lower ? n : j + 4);
+  }
+  for (; j < n; ++j) K::addScaled(y, M + j * ld, v[j], lower ? j : 0, lower ? n : j + 1);
+}

@@ -147,4 +147,16 @@ void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int ro
   baseline::gatherStaircaseNormal(Jt, ld, rows, rows_per_node, nz, nu, first_column, nw, H, ldh);
 }
 
+void triangularTimes(const double* M, std::ptrdiff_t ld, int n, const double* v, double* out,
+                     bool lower, int first, bool avx2) {
+#if FT_AVX2_KERNELS
+  if (avx2 && avx2Available()) {
+    avx2::triangularTimes(M, ld, n, v, out, lower, first);
+    return;
+  }
+#endif
+  (void)avx2;
+  baseline::triangularTimes(M, ld, n, v, out, lower, first);
+}
+
 }  // namespace ft::ocp::kernels

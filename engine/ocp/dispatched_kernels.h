@@ -1,6 +1,7 @@
 #pragma once
-// The two loops of the preparation phases that run longest over short contiguous columns, the
-// QP's factorization and the condensing's H = J'J, each compiled twice (dispatched_bodies.inc):
+// The loops that run longest over short contiguous columns: the two of the preparation phases,
+// the QP's factorization and the condensing's H = J'J, and the QP's triangular products, which
+// every solve and every added constraint takes; each compiled twice (dispatched_bodies.inc):
 // with the two-lane kernels of dense_kernels.h, and on x86-64 under the AVX2 target with kernels
 // four lanes wide, chosen at run time by what the CPU has. AVX2 without FMA rounds every product
 // and sum as the two-lane kernels do, in the same order, so both paths give the same bits
@@ -31,5 +32,11 @@ bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double toler
 void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int rows_per_node, int nz,
                            int nu, int first_column, int nw, double* H, std::ptrdiff_t ldh,
                            bool avx2 = true);
+
+/// out = M v for the n x n lower (`lower`) or upper triangle of the column-major M (leading
+/// dimension ld; the other triangle's stored zeros are read in the groups of four columns that
+/// straddle the diagonal). v may be known to be zero before entry `first`; 0 if not.
+void triangularTimes(const double* M, std::ptrdiff_t ld, int n, const double* v, double* out,
+                     bool lower, int first = 0, bool avx2 = true);
 
 }  // namespace ft::ocp::kernels

@@ -196,54 +196,21 @@ QpStatus DenseQpSolver::finish(QpStatus status) {
 }
 
 // Both products run over columns, four at a time, as elementwise updates (vectorized without
-// reassociating any sum); the zeros of the other triangle are stored, so a group of four columns
-// simply covers the rows where any of them is nonzero: rows j.. n-1 of a lower-triangular factor,
-// rows 0 .. j+3 of an upper-triangular one.
+// reassociating any sum; on four lanes where the CPU has AVX2, dispatched_kernels.h); the zeros
+// of the other triangle are stored, so a group of four columns simply covers the rows where any
+// of them is nonzero: rows j.. n-1 of a lower-triangular factor, rows 0 .. j+3 of an upper-
+// triangular one.
 //
 // v may be known to be zero before entry `first` (the normal of a bound, projected onto an empty
 // active set, is zero above the bound's row): the groups of four columns before the one holding
 // `first` are then skipped. With M finite they would add zero products to sums that start at +0,
 // which leaves every sum's bits as they are, and the groups keep their boundaries.
-namespace {
-
-template <bool kLower, bool kFromFirst>
-void triangularTimes(const Eigen::MatrixXd& M, int n, const double* v, double* out, int first) {
-  const std::ptrdiff_t ld = M.rows();
-  const double* J = M.data();
-  double* __restrict y = out;
-  for (int i = 0; i < n; ++i) y[i] = 0.0;
-  int j = kFromFirst ? first / 4 * 4 : 0;  // a separate loop for the dense products
-  for (; j + 4 <= n; j += 4) {
-    const double* __restrict c0 = J + j * ld;
-    const double* __restrict c1 = c0 + ld;
-    const double* __restrict c2 = c1 + ld;
-    const double* __restrict c3 = c2 + ld;
-    const double v0 = v[j], v1 = v[j + 1], v2 = v[j + 2], v3 = v[j + 3];
-    const int first_row = kLower ? j : 0, end = kLower ? n : j + 4;
-    for (int i = first_row; i < end; ++i) {
-      y[i] += v0 * c0[i] + v1 * c1[i] + v2 * c2[i] + v3 * c3[i];
-    }
-  }
-  for (; j < n; ++j) {
-    const double* __restrict c = J + j * ld;
-    const double vj = v[j];
-    const int first_row = kLower ? j : 0, end = kLower ? n : j + 1;
-    for (int i = first_row; i < end; ++i) y[i] += vj * c[i];
-  }
-}
-
-}  // namespace
-
 void DenseQpSolver::lowerTimes(int n, const double* v, double* out) const {
-  triangularTimes<true, false>(J0t_, n, v, out, 0);
+  kernels::triangularTimes(J0t_.data(), J0t_.rows(), n, v, out, true, 0, opts_.avx2_kernels);
 }
 
 void DenseQpSolver::upperTimes(int n, const double* v, double* out, int first) const {
-  if (first >= 4) {
-    triangularTimes<false, true>(J0_, n, v, out, first);
-  } else {
-    triangularTimes<false, false>(J0_, n, v, out, 0);
-  }
+  kernels::triangularTimes(J0_.data(), J0_.rows(), n, v, out, false, first, opts_.avx2_kernels);
 }
 
 double DenseQpSolver::constraintValue(int c, const Eigen::Ref<const Eigen::MatrixXd>& A) const {

@@ -85,8 +85,9 @@ struct QpOptions {
   /// H is rejected as not positive definite when a Cholesky pivot falls below
   /// positive_definite_tolerance * H_jj; condition numbers up to about its inverse are accepted.
   double positive_definite_tolerance = 1e-12;
-  /// Factorize with kernels four lanes wide where the CPU has AVX2 (x86-64 builds); they give
-  /// the same bits as the baseline kernels, which `false` forces.
+  /// Factorize, and take the triangular products of every solve, with kernels four lanes wide
+  /// where the CPU has AVX2 (x86-64 builds); they give the same bits as the baseline kernels,
+  /// which `false` forces.
   bool avx2_kernels = true;
 };
 

@@ -417,6 +417,39 @@ TEST(DenseQpKernels, TheFactorizationGivesJ0AndItsSquaredNormAlikeOnBothPaths) {
   }
 }
 
+TEST(DenseQpKernels, TheTriangularProductsAreTheProductsAndAlikeOnBothPaths) {
+  // out = M v over M's lower or upper triangle (the other one holds zeros, as J0 and J0' do),
+  // v zero before `first` where told: every size and start, against Eigen's product, and the two
+  // paths bit for bit.
+  for (int n = 1; n <= 40; ++n) {
+    RandomStream rng(kSeed, "qp/triangular/" + std::to_string(n));
+    Eigen::MatrixXd M(n, n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) M(i, j) = rng.uniform(-1.0, 1.0);
+    for (const bool lower : {true, false}) {
+      const Eigen::MatrixXd T = lower ? Eigen::MatrixXd(M.triangularView<Eigen::Lower>())
+                                      : Eigen::MatrixXd(M.triangularView<Eigen::Upper>());
+      for (int first = 0; first < n; first += lower ? n : 1) {
+        Eigen::VectorXd v(n);
+        for (int i = 0; i < n; ++i) v(i) = i < first ? 0.0 : rng.uniform(-1.0, 1.0);
+        Eigen::VectorXd out[2] = {Eigen::VectorXd::Constant(n, kNaN),
+                                  Eigen::VectorXd::Constant(n, kNaN)};
+        for (int path = 0; path < 2; ++path) {
+          kernels::triangularTimes(T.data(), n, n, v.data(), out[path].data(), lower, first,
+                                   path == 1);
+        }
+        const Eigen::VectorXd expected = T * v;
+        EXPECT_LT((out[0] - expected).lpNorm<Eigen::Infinity>(), 1e-14 * n)
+            << "n = " << n << (lower ? ", lower" : ", upper") << ", first = " << first;
+        if (kernels::avx2Available()) {
+          EXPECT_EQ(out[1], out[0])
+              << "n = " << n << (lower ? ", lower" : ", upper") << ", first = " << first;
+        }
+      }
+    }
+  }
+}
+
 TEST(DenseQpSolver, ANonFiniteEntryAnywhereInTheHessianIsReported) {
   // The finiteness check runs over H's columns in blocks of eight, then of two, then one entry:
   // sizes with each remainder, and a NaN or an infinity at every position.
