@@ -56,6 +56,7 @@ Mhe::Mhe(const KinematicModel& model, const MheOptions& options, bool fixed_para
 }
 
 void Mhe::start(const AugVec& z_guess, const AugVec& z_prior, const MatZZ& prior_root) {
+  stats_pending_ = false;
   n_ = 0;
   for (AugVec& z : z_) z = z_guess;
   for (ControlVec& u : u_) u.setZero();
@@ -80,6 +81,7 @@ void Mhe::applyStep() {
 }
 
 void Mhe::prepare(const ControlVec& u_guess) {
+  completeStats();
   applyStep();
   if (n_ == N_) {
     // Smoothed EKF update of the arrival cost at the solved first node, its input held at the
@@ -308,18 +310,11 @@ bool Mhe::feedback(const Vec3& y_state, bool gps_valid, const ControlVec& y_inpu
   if (!ok) {
     w_.setZero();
     stats_.fallback = true;
-  } else {
-    // chi2 of the measurements after the step, from the quadratic model less the arrival cost
-    // and the LM term.
-    const Eigen::MatrixXd& H = gps_valid ? H_ : H_fb_;
-    Hw_.noalias() = H * w_;
-    const AugVec pd = Pe_ * w_.head<kNz>();
-    chi2 += 2.0 * (g_fb_.dot(w_) - ra_.dot(pd)) + w_.dot(Hw_) -
-            options_.levenberg_marquardt * w_.squaredNorm() - pd.squaredNorm() -
-            (lm_params_ - options_.levenberg_marquardt) * w_.segment<kNp>(Ix::kappa).squaredNorm();
   }
-  stats_.chi2 = chi2;
-  stats_.step_norm = w_.norm();
+  chi2_before_step_ = chi2;
+  chi2_step_taken_ = ok;
+  chi2_gps_valid_ = gps_valid;
+  stats_pending_ = true;
 
   z_hat_ = z_[n];
   z_hat_.noalias() += cond_.G(n) * w_;
@@ -334,6 +329,24 @@ bool Mhe::feedback(const Vec3& y_state, bool gps_valid, const ControlVec& y_inpu
   if (n > 0) yu_[n - 1] = y_input;
   step_pending_ = true;
   return !stats_.fallback;
+}
+
+void Mhe::completeStats() const {
+  if (!stats_pending_) return;
+  stats_pending_ = false;
+  double chi2 = chi2_before_step_;
+  if (chi2_step_taken_) {
+    // chi2 of the measurements after the step, from the quadratic model less the arrival cost
+    // and the LM term.
+    const Eigen::MatrixXd& H = chi2_gps_valid_ ? H_ : H_fb_;
+    Hw_.noalias() = H * w_;
+    const AugVec pd = Pe_ * w_.head<kNz>();
+    chi2 += 2.0 * (g_fb_.dot(w_) - ra_.dot(pd)) + w_.dot(Hw_) -
+            options_.levenberg_marquardt * w_.squaredNorm() - pd.squaredNorm() -
+            (lm_params_ - options_.levenberg_marquardt) * w_.segment<kNp>(Ix::kappa).squaredNorm();
+  }
+  stats_.chi2 = chi2;
+  stats_.step_norm = w_.norm();
 }
 
 MheWindow Mhe::window() const {
@@ -369,6 +382,7 @@ double Mhe::windowCost(const MheWindow& win, const AugVec& z0,
 }
 
 int Mhe::solveToConvergence(int max_iterations, double tol) {
+  completeStats();
   applyStep();
   const MheWindow win = window();
   const int n = n_;

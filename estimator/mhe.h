@@ -104,6 +104,8 @@ struct MheStats {
   int active_constraints = 0;
   double step_norm = 0.0;     ///< |w| of the last step
   double chi2 = 0.0;          ///< weighted measurement residual sum of squares after the step
+  // (step_norm and chi2 are diagnostics, not needed for the estimate: they are computed after
+  // the estimation phase, when stats() is first read or the next preparation begins.)
   bool refactorized = false;  ///< an invalid GPS fix made the estimation phase refactor
   /// The preparation had factorized the Hessian without the newest fix (the previous fix was
   /// invalid, so this one was likely to be too); an invalid fix then costs no refactorization.
@@ -157,7 +159,13 @@ class Mhe {
   const AugVec& estimate() const { return z_hat_; }
   /// Estimated input of the newest interval (u_hat_{n-1}); the measured one while n = 0.
   const ControlVec& latestInput() const { return u_hat_; }
-  const MheStats& stats() const { return stats_; }
+  /// Health of the last feedback. Its chi2 and step_norm are computed here at the first call
+  /// after a feedback (or by the next prepare(), whichever comes first), outside the estimation
+  /// phase. No allocation.
+  const MheStats& stats() const {
+    completeStats();
+    return stats_;
+  }
   /// Prior of the arrival cost (before the heuristic).
   const AugVec& priorMean() const { return zbar_; }
   const MatZZ& priorRoot() const { return PL_; }
@@ -188,6 +196,10 @@ class Mhe {
   bool solveQp(ocp::DenseQpSolver& solver, const Eigen::VectorXd& g, Eigen::VectorXd& w);
   /// H_fb_ = H_ without node n's GPS rows, factorized into qp_solver_gps_lost_.
   void factorizeWithoutFix(int n);
+  /// chi2 and step_norm of the last feedback into stats_, if not yet done: they read only what
+  /// the feedback left (w_, g_fb_, the Hessian it solved with, Pe_, ra_) before a preparation
+  /// changes it.
+  void completeStats() const;
 
   KinematicModel model_;
   MheOptions options_;
@@ -230,7 +242,7 @@ class Mhe {
   Eigen::VectorXd g_fb_;        // gradient with the new measurement
   Eigen::VectorXd lb_, ub_;     // step bounds
   Eigen::VectorXd w_;           // step
-  Eigen::VectorXd Hw_;          // H w, for chi2
+  mutable Eigen::VectorXd Hw_;  // H w, for chi2
   Eigen::VectorXd jrow_;        // a row of a residual Jacobian, contiguous
   AugVec ra_ = AugVec::Zero();  // arrival residual P_e (z_0 - zbar) at the linearization
   Eigen::MatrixXd A_empty_;     // no general constraints
@@ -242,7 +254,13 @@ class Mhe {
 
   AugVec z_hat_ = AugVec::Zero();
   ControlVec u_hat_ = ControlVec::Zero();
-  MheStats stats_;
+  mutable MheStats stats_;
+  // What completeStats() needs of the last feedback: chi2 before the step's terms, whether a step
+  // was taken and with which Hessian (H_ for a valid fix, H_fb_ without it).
+  mutable bool stats_pending_ = false;
+  double chi2_before_step_ = 0.0;
+  bool chi2_step_taken_ = false;
+  bool chi2_gps_valid_ = true;
 };
 
 }  // namespace ft

@@ -26,6 +26,7 @@ Estimate MheEstimator::standing(const Measurement& y) {
   e.p = ParamVec::Ones();
   e.u1_hat_mps = y.u1_mps;
   e.valid = false;
+  solver_health_pending_ = false;
   health_ = EstimatorHealth{};
   health_.qp_status = static_cast<int>(ocp::QpStatus::kNotFactorized);
   return e;
@@ -68,7 +69,6 @@ Estimate MheEstimator::estimate(const Measurement& y) {
     mhe_.feedback(Vec3(fix.x(), fix.y(), y.delta_rad), y.gps_valid,
                   ControlVec(y.u1_mps, y.u2_radps));
   }
-  const MheStats& s = mhe_.stats();
   const AugVec& z = mhe_.estimate();
   Estimate e;
   e.x = z.head<kNx>();
@@ -79,9 +79,7 @@ Estimate MheEstimator::estimate(const Measurement& y) {
   last_kappa_ = e.p(Ix::p_kappa);
   e.x(Ix::beta) =
       gyro_heading_.update(y, e.x(Ix::beta), terrain_.roll_rad(), terrain_.pitch_rad());
-  health_.qp_status = static_cast<int>(s.qp_status);
-  health_.qp_iterations = s.qp_iterations;
-  health_.chi2 = s.chi2;
+  solver_health_pending_ = true;
   health_.p_raw = e.p;
   const double tol = 1e-9;
   health_.param_out_of_bounds = (e.p.array() < options_.param_min - tol).any() ||
@@ -92,7 +90,17 @@ Estimate MheEstimator::estimate(const Measurement& y) {
   return e;
 }
 
+void MheEstimator::refreshSolverHealth() const {
+  if (!solver_health_pending_) return;
+  solver_health_pending_ = false;
+  const MheStats& s = mhe_.stats();
+  health_.qp_status = static_cast<int>(s.qp_status);
+  health_.qp_iterations = s.qp_iterations;
+  health_.chi2 = s.chi2;
+}
+
 void MheEstimator::prepare(const Command& issued) {
+  refreshSolverHealth();
   if (!started_) return;
   const ControlVec u =
       issued.brake ? ControlVec::Zero() : ControlVec(issued.u1_mps, issued.u2_radps);

@@ -30,7 +30,12 @@ class MheEstimator final : public Estimator {
   Estimate estimate(const Measurement& y) override;
   void prepare(const Command& issued) override;
   bool hasPhases() const override { return true; }
-  EstimatorHealth health() const override { return health_; }
+  /// The solver's part of it (its QP and chi2) is read from the MHE here or at the next
+  /// prepare(), outside the estimation phase.
+  EstimatorHealth health() const override {
+    refreshSolverHealth();
+    return health_;
+  }
 
   const Mhe& mhe() const { return mhe_; }
   Mhe& mhe() { return mhe_; }
@@ -41,6 +46,8 @@ class MheEstimator final : public Estimator {
   Estimate fromSolver(const Measurement& y);
   Estimate standing(const Measurement& y);
   void startWindow();
+  /// health_'s QP status, iterations and chi2 from the last feedback, if not yet read.
+  void refreshSolverHealth() const;
 
   KinematicModel model_;
   MheOptions options_;
@@ -57,7 +64,8 @@ class MheEstimator final : public Estimator {
   int head_ = 0;  // slot of the next sample
   bool started_ = false;
   Eigen::Vector2d last_fix_ = Eigen::Vector2d::Zero();
-  EstimatorHealth health_;
+  mutable EstimatorHealth health_;
+  mutable bool solver_health_pending_ = false;  // a feedback whose stats health_ has not read
 };
 
 /// The MHE's options from the scenario (mhe.*, the sensor sigmas as its weights, Ts). Throws

@@ -160,6 +160,61 @@ std::pair<Mhe, Measurement> weavingMhe(bool last_fix_lost) {
   return {est.mhe(), p.sample()};
 }
 
+TEST(Mhe, Chi2IsTheMeasurementsCostAfterTheStepWhenReadOrAfterThePreparation) {
+  // chi2 and step_norm are not part of the estimation phase: they are computed when stats() is
+  // first read after a feedback, or at the start of the next preparation, from what the
+  // feedback left. Either way they have the same bits; and chi2 is the measurements' part of
+  // the window's cost at the new solution (the Gauss-Newton model's value, so to the model's
+  // second-order error).
+  const auto [mhe, y] = weavingMhe(false);
+  const ControlVec yu(y.u1_mps, y.u2_radps);
+  const Vec3 ys(y.gps_W_m.x(), y.gps_W_m.y(), y.delta_rad);
+  Mhe a = mhe, b = mhe;
+  ASSERT_TRUE(a.feedback(ys, true, yu));
+  const MheStats read_now = a.stats();
+  ASSERT_TRUE(b.feedback(ys, true, yu));
+  b.prepare(yu);
+  EXPECT_EQ(b.stats().chi2, read_now.chi2);
+  EXPECT_EQ(b.stats().step_norm, read_now.step_norm);
+  EXPECT_GT(read_now.step_norm, 0.0);
+
+  const MheWindow win = a.window();
+  a.applyStep();
+  const AugVec& z0 = a.states()[0];
+  const double prior = (win.prior_root * (z0 - win.z_prior)).squaredNorm();
+  const double measurements = a.windowCost(win, z0, a.controls()) - prior;
+  EXPECT_NEAR(read_now.chi2, measurements, 1e-3 * measurements);
+}
+
+TEST(MheEstimator, ItsHealthIsTheSameReadAfterTheEstimateOrAfterThePreparation) {
+  // The estimator reads its solver's health outside the estimation phase: health() right after
+  // estimate() and health() after prepare() give the same QP status, iterations and chi2.
+  const KinematicModel model;
+  MheEstimator a(model, MheOptions{}, false), b(model, MheOptions{}, false);
+  KinematicPlantOptions plant;
+  plant.kappa = 0.9;
+  plant.mu = 0.8;
+  KinematicPlant p(plant, StateVec(0, 0, 0.3, 0), 11);
+  int compared = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Measurement y = p.sample();
+    a.estimate(y);
+    b.estimate(y);
+    const EstimatorHealth early = a.health();
+    const Command cmd = test::patternCommand(test::weave, k * kTs, 1.5);
+    a.prepare(cmd);
+    b.prepare(cmd);
+    const EstimatorHealth late = b.health();
+    EXPECT_EQ(early.chi2, late.chi2) << "sample " << k;
+    EXPECT_EQ(early.qp_iterations, late.qp_iterations) << "sample " << k;
+    EXPECT_EQ(early.qp_status, late.qp_status) << "sample " << k;
+    if (a.started() && early.chi2 > 0.0) ++compared;
+    p.actuate(cmd);
+    for (int i = 0; i < 200; ++i) p.step(1e-3);
+  }
+  EXPECT_GT(compared, 20);
+}
+
 TEST(Mhe, DuringADropoutThePreparationFactorizesForTheNextInvalidFix) {
   // After one invalid fix the preparation factorizes the Hessian without the next fix, so a
   // second invalid fix costs the estimation phase no refactorization, and its position still
