@@ -64,12 +64,11 @@ Givens makeGivens(double a, double b) {
   return {a / h, b / h, h};
 }
 
-/// Whether every entry of M is finite: a NaN or an Inf turns x * 0 into a NaN. Two lanes at a
-/// time and no early exit, a fraction of the cost of a scalar test per entry.
+/// Whether every entry of M is finite: x * 0 is a NaN exactly when x is a NaN or an Inf, and a
+/// NaN stays in a sum. Two lanes at a time and no early exit, a fraction of the cost of a scalar
+/// test per entry; four accumulators keep the additions in independent chains (one chain waits
+/// for each addition's latency), and the answer does not depend on their order.
 bool allFinite(const Eigen::Ref<const Eigen::MatrixXd>& M) {
-  // x * 0 is NaN exactly when x is not finite, and a NaN stays in a sum. Four accumulators of
-  // two lanes keep the additions in independent chains (one chain waits for each addition's
-  // latency); the answer does not depend on the order.
   using Lane = Eigen::Array2d;
   Lane a0 = Lane::Zero(), a1 = Lane::Zero(), a2 = Lane::Zero(), a3 = Lane::Zero();
   double tail = 0.0;
