@@ -113,7 +113,8 @@ class Condensing {
       }
       if constexpr (NZ == 6) {
         if (nd < NZ) {
-          propagatePairs(At, dense, nd, G_[i].data(), G_[i + 1].data(), k);
+          kernels::propagateUnitRows6(At.data(), dense, nd, G_[i].data(), G_[i + 1].data(), k,
+                                      avx2_kernels_);
           G_[i + 1].template middleCols<NU>(k) = B_[i];
           e_[i + 1].noalias() = A_[i] * e_[i];
           e_[i + 1] += c_[i];
@@ -196,9 +197,7 @@ class Condensing {
       H_.template block<NU, NU>(k, k).noalias() += Ru_[i].transpose() * Ru_[i];
       g_.template segment<NU>(k).noalias() += Ru_[i].transpose() * q0_[i];
     }
-    if (!mirror) return;
-    for (int j = 1; j < nw_; ++j)
-      for (int i = 0; i < j; ++i) H[i + j * ldh] = H[j + i * ldh];
+    if (mirror) kernels::mirrorLower(H, ldh, nw_, avx2_kernels_);
   }
 
   /// g_u += (d g_u / d dz_0) dz_0 = J_u' (J_z dz_0) over the input entries g_u of g (size
@@ -224,12 +223,16 @@ class Condensing {
   void addExpansion(int i, const Eigen::VectorXd& w, Vz& z) const {
     const double* G = G_[i].data();
     const int cols = uColumn(i);
-    double s[NZ] = {};
-    for (int c = 0; c < cols; ++c) {
-      const double wc = w(c);
-      for (int r = 0; r < NZ; ++r) s[r] = G[NZ * c + r] * wc + s[r];
+    if constexpr (NZ == 6) {
+      kernels::addColumns6(G, cols, w.data(), z.data(), avx2_kernels_);
+    } else {
+      double s[NZ] = {};
+      for (int c = 0; c < cols; ++c) {
+        const double wc = w(c);
+        for (int r = 0; r < NZ; ++r) s[r] = G[NZ * c + r] * wc + s[r];
+      }
+      for (int r = 0; r < NZ; ++r) z(r) = z(r) + s[r];
     }
-    for (int r = 0; r < NZ; ++r) z(r) = z(r) + s[r];
   }
 
   /// Gather H on the four-lane kernels where the CPU has AVX2 (the default; the same bits as the
@@ -246,51 +249,6 @@ class Condensing {
   auto J(int i) const { return Jt_.template middleCols<MaxRows>(MaxRows * i).transpose(); }
 
  private:
-  // Columns [0, k) of G_{i+1} = A_i G_i for NZ = 6, two columns per lane pair: the rows of A_i
-  // in `dense` take the dot product in the association order of Eigen's 6-vector dot on 2-lane
-  // packets, (a0 g0 + (a2 g2 + a4 g4)) + (a1 g1 + (a3 g3 + a5 g5)), so every entry has the bits
-  // the column-by-column .dot() gives in the portable (SSE2) build; the other rows are unit rows
-  // and are copied. Each lane evaluates the same scalar expression for its own column, so the
-  // lanes change no rounding. (A native build may contract products and sums into FMAs
-  // differently here than in .dot(); its results stay deterministic.) The six entries of a
-  // column pair are loaded once for all dense rows.
-  static void propagatePairs(const Mzz& At, const int* dense, int nd, const double* G, double* Gn,
-                             int k) {
-    using Lane = kernels::Lane;
-    int c = 0;
-    for (; c + 2 <= k; c += 2) {
-      const double* g0 = G + NZ * c;
-      const double* g1 = g0 + NZ;
-      double* o0 = Gn + NZ * c;
-      double* o1 = o0 + NZ;
-      for (int l = 0; l < NZ; ++l) {
-        o0[l] = g0[l];
-        o1[l] = g1[l];
-      }
-      const Lane x0(g0[0], g1[0]), x1(g0[1], g1[1]), x2(g0[2], g1[2]), x3(g0[3], g1[3]),
-          x4(g0[4], g1[4]), x5(g0[5], g1[5]);
-      for (int d = 0; d < nd; ++d) {
-        const int r = dense[d];
-        const double* a = At.col(r).data();
-        const Lane v =
-            (a[0] * x0 + (a[2] * x2 + a[4] * x4)) + (a[1] * x1 + (a[3] * x3 + a[5] * x5));
-        o0[r] = v(0);
-        o1[r] = v(1);
-      }
-    }
-    for (; c < k; ++c) {
-      const double* g = G + NZ * c;
-      double* o = Gn + NZ * c;
-      for (int l = 0; l < NZ; ++l) o[l] = g[l];
-      for (int d = 0; d < nd; ++d) {
-        const int r = dense[d];
-        const double* a = At.col(r).data();
-        o[r] = (a[0] * g[0] + (a[2] * g[2] + a[4] * g[4])) +
-               (a[1] * g[1] + (a[3] * g[3] + a[5] * g[5]));
-      }
-    }
-  }
-
   int N_;
   int nw_;
   std::vector<Mzz> A_;

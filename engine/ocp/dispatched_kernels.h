@@ -33,6 +33,24 @@ void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int ro
                            int nu, int first_column, int nw, double* H, std::ptrdiff_t ldh,
                            bool avx2 = true);
 
+/// Columns [0, k) of Gn = A G for a 6-row G (column-major, leading dimension 6), where A is the
+/// identity but for the nd rows listed in `dense` (At holds A transposed, column-major: row r of
+/// A is At[6 r .. 6 r + 5]). Every column of G is copied and its dense rows replaced by
+/// (a0 g0 + (a2 g2 + a4 g4)) + (a1 g1 + (a3 g3 + a5 g5)), the association of Eigen's 6-vector
+/// dot on two-lane packets, so the entries have the bits of the column-by-column `.dot()` in the
+/// portable build. Both paths give the same bits (each lane evaluates one column's expression).
+void propagateUnitRows6(const double* At, const int* dense, int nd, const double* G, double* Gn,
+                        int k, bool avx2 = true);
+
+/// z += G w over the first `cols` columns of the 6-row G (column-major, leading dimension 6):
+/// each row's sum taken in column order from +0, s_r = G(r, c) w_c + s_r, and then z_r = z_r +
+/// s_r, on both paths (each lane is one row).
+void addColumns6(const double* G, int cols, const double* w, double* z, bool avx2 = true);
+
+/// The strict upper triangle of the n x n column-major H (leading dimension ldh) set to the
+/// transpose of its strict lower triangle (copies only: both paths give the same bits).
+void mirrorLower(double* H, std::ptrdiff_t ldh, int n, bool avx2 = true);
+
 /// out = M v for the n x n lower (`lower`) or upper triangle of the column-major M (leading
 /// dimension ld; the other triangle's stored zeros are read in the groups of four columns that
 /// straddle the diagonal). v may be known to be zero before entry `first`; 0 if not.

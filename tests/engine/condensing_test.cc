@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/ocp/dispatched_kernels.h"
 #include "engine/random.h"
+
+#include <cmath>
+#include <limits>
+#include <vector>
 
 namespace ft {
 namespace {
@@ -169,6 +174,101 @@ TEST(Condensing, StructuredRowsAndTheFixedInitialStateGiveTheSameQp) {
   c.addInitialStateGradient(dz0, gu);
   const Eigen::VectorXd expected = H.bottomLeftCorner(nu, NZ) * dz0;
   EXPECT_LT((gu - expected).cwiseAbs().maxCoeff(), kTol * scale);
+}
+
+TEST(DenseKernels, TheUnitRowPropagationIsTheProductAndAlikeOnBothPaths) {
+  // Gn = A G for a 6-row G whose A is the identity but for the listed rows: every column count
+  // (the remainders of four and of two), every number of such rows; the unit rows copied exactly,
+  // the others the product to rounding, both paths bit for bit, nothing written past column k.
+  const double kNaN = std::numeric_limits<double>::quiet_NaN();
+  RandomStream rng(41, "kernels/propagate");
+  for (int k = 1; k <= 14; ++k) {
+    for (int nd = 0; nd <= 5; ++nd) {
+      Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Identity();
+      constexpr int kOrder[6] = {2, 0, 4, 1, 5, 3};
+      int dense[6];
+      for (int d = 0; d < nd; ++d) dense[d] = kOrder[(d + k) % 6];  // distinct rows
+      for (int d = 0; d < nd; ++d)
+        for (int l = 0; l < 6; ++l) A(dense[d], l) = rng.uniform(-2.0, 2.0);
+      const Eigen::Matrix<double, 6, 6> At = A.transpose();
+      Eigen::MatrixXd G(6, k);
+      for (int c = 0; c < k; ++c)
+        for (int l = 0; l < 6; ++l) G(l, c) = rng.uniform(-1.0, 1.0);
+      std::vector<double> out[2] = {std::vector<double>(6 * (k + 1), kNaN),
+                                    std::vector<double>(6 * (k + 1), kNaN)};
+      for (int path = 0; path < 2; ++path)
+        ocp::kernels::propagateUnitRows6(At.data(), dense, nd, G.data(), out[path].data(), k,
+                                         path == 1);
+      const Eigen::MatrixXd expected = A * G;
+      for (int c = 0; c < k; ++c) {
+        for (int l = 0; l < 6; ++l) {
+          const double v = out[0][6 * c + l];
+          bool is_dense = false;
+          for (int d = 0; d < nd; ++d) is_dense = is_dense || dense[d] == l;
+          if (is_dense) {
+            EXPECT_NEAR(v, expected(l, c), 1e-14) << "k " << k << ", nd " << nd;
+          } else {
+            EXPECT_EQ(v, G(l, c)) << "k " << k << ", nd " << nd << ", a unit row";
+          }
+          if (ocp::kernels::avx2Available()) {
+            EXPECT_EQ(out[1][6 * c + l], v) << "k " << k << ", nd " << nd << ", (" << l << ", "
+                                            << c << ")";
+          }
+        }
+      }
+      for (int path = 0; path < 2; ++path)
+        for (int l = 0; l < 6; ++l) EXPECT_TRUE(std::isnan(out[path][6 * k + l]));
+    }
+  }
+}
+
+TEST(DenseKernels, TheExpansionIsTheProductAndAlikeOnBothPaths) {
+  // z += G w over the first cols columns of a 6-row G: against Eigen's product, the two paths
+  // bit for bit, for every column count.
+  RandomStream rng(47, "kernels/expansion");
+  for (int cols = 0; cols <= 13; ++cols) {
+    Eigen::MatrixXd G(6, cols);
+    Eigen::VectorXd w(cols);
+    Eigen::Matrix<double, 6, 1> z0;
+    for (int c = 0; c < cols; ++c) {
+      w(c) = rng.uniform(-1.0, 1.0);
+      for (int r = 0; r < 6; ++r) G(r, c) = rng.uniform(-1.0, 1.0);
+    }
+    for (int r = 0; r < 6; ++r) z0(r) = rng.uniform(-1.0, 1.0);
+    Eigen::Matrix<double, 6, 1> z[2] = {z0, z0};
+    for (int path = 0; path < 2; ++path)
+      ocp::kernels::addColumns6(G.data(), cols, w.data(), z[path].data(), path == 1);
+    const Eigen::Matrix<double, 6, 1> expected = z0 + G * w;
+    EXPECT_LT((z[0] - expected).cwiseAbs().maxCoeff(), 1e-14) << "cols " << cols;
+    if (ocp::kernels::avx2Available()) {
+      EXPECT_EQ(z[1], z[0]) << "cols " << cols;
+    }
+  }
+}
+
+TEST(DenseKernels, TheMirrorCopiesTheLowerTriangleOnBothPaths) {
+  // Every size (whole blocks of four and every remainder), a leading dimension past the size:
+  // the strict upper triangle becomes the lower one's transpose, bit for bit, on both paths;
+  // the lower triangle, the diagonal and the rows past n stay as they were.
+  RandomStream rng(43, "kernels/mirror");
+  for (int n = 1; n <= 13; ++n) {
+    const int ld = n + 3;
+    Eigen::MatrixXd M(ld, n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < ld; ++i) M(i, j) = rng.uniform(-1.0, 1.0);
+    for (int path = 0; path < 2; ++path) {
+      if (path == 1 && !ocp::kernels::avx2Available()) continue;
+      Eigen::MatrixXd H = M;
+      ocp::kernels::mirrorLower(H.data(), ld, n, path == 1);
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < ld; ++i) {
+          const double want = (i < j) ? M(j, i) : M(i, j);
+          EXPECT_EQ(H(i, j), want) << "n " << n << ", path " << path << ", (" << i << ", " << j
+                                   << ")";
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
