@@ -194,16 +194,8 @@ QpStatus DenseQpSolver::finish(QpStatus status) {
   return status;
 }
 
-// Both products run over columns, four at a time, as elementwise updates (vectorized without
-// reassociating any sum; on four lanes where the CPU has AVX2, dispatched_kernels.h); the zeros
-// of the other triangle are stored, so a group of four columns simply covers the rows where any
-// of them is nonzero: rows j.. n-1 of a lower-triangular factor, rows 0 .. j+3 of an upper-
-// triangular one.
-//
-// v may be known to be zero before entry `first` (the normal of a bound, projected onto an empty
-// active set, is zero above the bound's row): the groups of four columns before the one holding
-// `first` are then skipped. With M finite they would add zero products to sums that start at +0,
-// which leaves every sum's bits as they are, and the groups keep their boundaries.
+// Both products are kernels::triangularTimes (dispatched_bodies.inc says how it runs). `first`:
+// the normal of a bound, projected onto an empty active set, is zero above the bound's row.
 void DenseQpSolver::lowerTimes(int n, const double* v, double* out) const {
   kernels::triangularTimes(J0t_.data(), J0t_.rows(), n, v, out, true, 0, opts_.avx2_kernels);
 }
