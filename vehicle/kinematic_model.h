@@ -60,6 +60,14 @@ class KinematicModel {
                         AugVec& zdot,
                         Eigen::Matrix<double, kNz, kNz + kNu, Eigen::RowMajor>& K) const;
 
+  /// One interval of `steps` RK4 steps of length h with the sensitivities A = dF/dz and
+  /// B = dF/du, on AVX2 kernels: ocp::Rk4Sensitivity's loop with fWithSensitivity, every entry
+  /// by the same operations in the same order, so the same bits (AVX2 has no FMA; rows of eight
+  /// sensitivities take two four-lane registers instead of four two-lane ones). Returns false,
+  /// computing nothing, where the build or the CPU has no AVX2 path.
+  bool integrateWithSensitivityAvx2(const AugVec& z0, const ControlVec& u, double h, int steps,
+                                    AugVec& z_next, MatZZ& A, MatZU& B) const;
+
   /// State-dependent part of Eq. 6: (GPS antenna x, y, steering angle).
   Vec3 hState(const AugVec& z) const;
 

@@ -20,7 +20,8 @@ inline void propagateColumn6(const double* At, const int* dense, int nd, const d
   for (int d = 0; d < nd; ++d) {
     const int r = dense[d];
     const double* a = At + 6 * r;
-    o[r] = (a[0] * g[0] + (a[2] * g[2] + a[4] * g[4])) + (a[1] * g[1] + (a[3] * g[3] + a[5] * g[5]));
+    o[r] =
+        (a[0] * g[0] + (a[2] * g[2] + a[4] * g[4])) + (a[1] * g[1] + (a[3] * g[3] + a[5] * g[5]));
   }
 }
 

@@ -26,6 +26,14 @@ struct ConstantStates<Model, std::void_t<decltype(Model::kConstantStates)>> {
   static constexpr int value = Model::kConstantStates;
 };
 
+/// Whether a model brings its own vectorized interval (integrateWithSensitivityAvx2) that gives
+/// the generic loop's bits.
+template <class Model, class = void>
+struct HasAvx2Interval : std::false_type {};
+template <class Model>
+struct HasAvx2Interval<Model, std::void_t<decltype(&Model::integrateWithSensitivityAvx2)>>
+    : std::true_type {};
+
 /// One interval of `steps` RK4 steps of length dt_s / steps, with controls held constant.
 template <class Model>
 class Rk4Sensitivity {
@@ -60,6 +68,9 @@ class Rk4Sensitivity {
   /// model's constant states have K = 0, so their rows of S stay unit rows and are not updated
   /// (the arithmetic would leave them exactly as they are).
   void integrate(const Vz& z0, const Vu& u, Vz& z_next, Mzz& A, Mzu& B) const {
+    if constexpr (HasAvx2Interval<Model>::value) {
+      if (avx2_ && model_.integrateWithSensitivityAvx2(z0, u, h_, steps_, z_next, A, B)) return;
+    }
     constexpr int ND = NZ - ConstantStates<Model>::value;  // rows of S that change
     Vz z = z0;
     Ms S;
@@ -89,6 +100,10 @@ class Rk4Sensitivity {
     B = S.template rightCols<NU>();
   }
 
+  /// Use the model's AVX2 interval where it has one and the CPU has AVX2 (the default; the
+  /// same bits), or, with false, always the generic loop.
+  void setAvx2Kernels(bool on) { avx2_ = on; }
+
   double dt_s() const { return h_ * steps_; }
   int steps() const { return steps_; }
 
@@ -96,6 +111,7 @@ class Rk4Sensitivity {
   Model model_;
   double h_;
   int steps_;
+  bool avx2_ = true;
 };
 
 }  // namespace ft::ocp

@@ -211,8 +211,8 @@ TEST(DenseKernels, TheUnitRowPropagationIsTheProductAndAlikeOnBothPaths) {
             EXPECT_EQ(v, G(l, c)) << "k " << k << ", nd " << nd << ", a unit row";
           }
           if (ocp::kernels::avx2Available()) {
-            EXPECT_EQ(out[1][6 * c + l], v) << "k " << k << ", nd " << nd << ", (" << l << ", "
-                                            << c << ")";
+            EXPECT_EQ(out[1][6 * c + l], v)
+                << "k " << k << ", nd " << nd << ", (" << l << ", " << c << ")";
           }
         }
       }
@@ -263,8 +263,8 @@ TEST(DenseKernels, TheMirrorCopiesTheLowerTriangleOnBothPaths) {
       for (int j = 0; j < n; ++j) {
         for (int i = 0; i < ld; ++i) {
           const double want = (i < j) ? M(j, i) : M(i, j);
-          EXPECT_EQ(H(i, j), want) << "n " << n << ", path " << path << ", (" << i << ", " << j
-                                   << ")";
+          EXPECT_EQ(H(i, j), want)
+              << "n " << n << ", path " << path << ", (" << i << ", " << j << ")";
         }
       }
     }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/ocp/dispatched_kernels.h"
 #include "engine/random.h"
 #include "vehicle/kinematic_model.h"
 
@@ -38,6 +39,40 @@ TEST(Rk4Sensitivity, SensitivitiesMatchCentralDifferencesOfTheDiscreteMap) {
         du(j) = h;
         const AugVec fd = (F.integrate(z, u + du) - F.integrate(z, u - du)) / (2 * h);
         EXPECT_LT((fd - B.col(j)).norm(), 1e-8) << "steps " << steps << " column " << j;
+      }
+    }
+  }
+}
+
+TEST(Rk4Sensitivity, TheKinematicModelsAvx2IntervalGivesTheGenericLoopsBits) {
+  // The AVX2 interval of the kinematic model against the generic RK4 loop with
+  // fWithSensitivity: z_next, A and B equal to the last bit, for one and several steps, an
+  // interval of another length and states from the whole range the solvers see.
+  if (!ocp::kernels::avx2Available()) GTEST_SKIP() << "no AVX2 path on this CPU or build";
+  const KinematicModel m(1.4, 0.4);
+  RandomStream r(23, "rk4/avx2");
+  for (const int steps : {1, 2, 5}) {
+    for (const double dt : {kTs, 0.05}) {
+      const Integrator wide(m, dt, steps);
+      Integrator generic(m, dt, steps);
+      generic.setAvx2Kernels(false);
+      for (int trial = 0; trial < 50; ++trial) {
+        AugVec z;
+        z << r.uniform(-50, 50), r.uniform(-50, 50), r.uniform(-7, 7), r.uniform(-0.6, 0.6),
+            r.uniform(0.02, 1.2), r.uniform(0.3, 1.2);
+        const ControlVec u(r.uniform(-1, 3), r.uniform(-0.6, 0.6));
+        AugVec zn[2];
+        MatZZ A[2];
+        MatZU B[2];
+        wide.integrate(z, u, zn[0], A[0], B[0]);
+        generic.integrate(z, u, zn[1], A[1], B[1]);
+        for (int i = 0; i < kNz; ++i) {
+          EXPECT_EQ(zn[0](i), zn[1](i)) << "steps " << steps << ", z(" << i << ")";
+          for (int j = 0; j < kNz; ++j)
+            EXPECT_EQ(A[0](i, j), A[1](i, j)) << "A(" << i << ", " << j << ")";
+          for (int j = 0; j < kNu; ++j)
+            EXPECT_EQ(B[0](i, j), B[1](i, j)) << "B(" << i << ", " << j << ")";
+        }
       }
     }
   }
