@@ -103,11 +103,15 @@ class Condensing {
       const Mzz At = A_[i].transpose();  // a local copy (column r: row r of A_i)
       int dense[NZ];
       int nd = 0;
-      for (int r = 0; r < NZ; ++r) {
-        for (int l = 0; l < NZ; ++l) {
-          if (At(l, r) != (l == r ? 1.0 : 0.0)) {
-            dense[nd++] = r;
-            break;
+      if constexpr (NZ == 6) {
+        nd = kernels::nonUnitRows6(At.data(), dense, avx2_kernels_);
+      } else {
+        for (int r = 0; r < NZ; ++r) {
+          for (int l = 0; l < NZ; ++l) {
+            if (At(l, r) != (l == r ? 1.0 : 0.0)) {
+              dense[nd++] = r;
+              break;
+            }
           }
         }
       }

@@ -26,6 +26,19 @@ inline void propagateColumn6(const double* At, const int* dense, int nd, const d
 }
 
 namespace baseline {
+int nonUnitRows6(const double* At, int* dense) {
+  int nd = 0;
+  for (int r = 0; r < 6; ++r) {
+    for (int l = 0; l < 6; ++l) {
+      if (At[6 * r + l] != (l == r ? 1.0 : 0.0)) {
+        dense[nd++] = r;
+        break;
+      }
+    }
+  }
+  return nd;
+}
+
 // Two columns a lane pair; the six entries of a pair are loaded once for all dense rows.
 void propagateUnitRows6(const double* At, const int* dense, int nd, const double* G, double* Gn,
                         int k) {
@@ -152,6 +165,24 @@ inline void addCombination4(double* y, const double* c0, const double* c1, const
 
 }  // namespace K
 #include "engine/ocp/dispatched_bodies.inc"
+
+// Each row of A against the identity's, four entries and two at a time (unordered compare, as
+// `!=`).
+int nonUnitRows6(const double* At, int* dense) {
+  alignas(32) static constexpr double kIdentity[36] = {1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
+                                                       0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0,
+                                                       0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
+  int nd = 0;
+  for (int r = 0; r < 6; ++r) {
+    const double* a = At + 6 * r;
+    const double* e = kIdentity + 6 * r;
+    const int differ =
+        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(a), _mm256_loadu_pd(e), _CMP_NEQ_UQ)) |
+        _mm_movemask_pd(_mm_cmpneq_pd(_mm_loadu_pd(a + 4), _mm_loadu_pd(e + 4)));
+    if (differ != 0) dense[nd++] = r;
+  }
+  return nd;
+}
 
 // Four columns a lane quad, then a pair, then one: the 6 x 4 block of G is transposed in
 // registers from pairs of rows, the coefficients are broadcast once for all columns.
@@ -295,6 +326,14 @@ void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int ro
 #endif
   (void)avx2;
   baseline::gatherStaircaseNormal(Jt, ld, rows, rows_per_node, nz, nu, first_column, nw, H, ldh);
+}
+
+int nonUnitRows6(const double* At, int* dense, bool avx2) {
+#if FT_AVX2_KERNELS
+  if (avx2 && avx2Available()) return avx2::nonUnitRows6(At, dense);
+#endif
+  (void)avx2;
+  return baseline::nonUnitRows6(At, dense);
 }
 
 void propagateUnitRows6(const double* At, const int* dense, int nd, const double* G, double* Gn,

@@ -33,6 +33,11 @@ void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int ro
                            int nu, int first_column, int nw, double* H, std::ptrdiff_t ldh,
                            bool avx2 = true);
 
+/// The rows of the 6 x 6 A that are not unit rows, in increasing order, written to `dense`;
+/// returns their count. At holds A transposed (column-major: row r of A is At[6 r .. 6 r + 5]).
+/// An entry compares as `!=` does: a NaN makes its row dense, -0 equals 0.
+int nonUnitRows6(const double* At, int* dense, bool avx2 = true);
+
 /// Columns [0, k) of Gn = A G for a 6-row G (column-major, leading dimension 6), where A is the
 /// identity but for the nd rows listed in `dense` (At holds A transposed, column-major: row r of
 /// A is At[6 r .. 6 r + 5]). Every column of G is copied and its dense rows replaced by

@@ -176,6 +176,39 @@ TEST(Condensing, StructuredRowsAndTheFixedInitialStateGiveTheSameQp) {
   EXPECT_LT((gu - expected).cwiseAbs().maxCoeff(), kTol * scale);
 }
 
+TEST(DenseKernels, TheNonUnitRowsAreFoundAlikeOnBothPaths) {
+  // Every subset of the six rows made non-unit by one entry, on or off the diagonal, of every
+  // kind that compares unequal (a value, a NaN) and the one that does not (-0 for 0): the rows
+  // found are exactly the changed ones, in order, on both paths.
+  const double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (int mask = 0; mask < 64; ++mask) {
+    for (int kind = 0; kind < 4; ++kind) {
+      Eigen::Matrix<double, 6, 6> At = Eigen::Matrix<double, 6, 6>::Identity();
+      for (int r = 0; r < 6; ++r) {
+        if (!(mask >> r & 1)) continue;
+        const int l = (r + kind + mask) % 6;  // the entry of row r changed
+        At(l, r) = kind == 0 ? 0.5 : kind == 1 ? kNaN : kind == 2 ? -1.0 : 2.0;
+      }
+      for (int r = 0; r < 6; ++r) {
+        if (!(mask >> r & 1)) At((r + 1) % 6, r) = -0.0;  // equal to 0: still a unit row
+      }
+      for (int path = 0; path < 2; ++path) {
+        if (path == 1 && !ocp::kernels::avx2Available()) continue;
+        int dense[6] = {-1, -1, -1, -1, -1, -1};
+        const int nd = ocp::kernels::nonUnitRows6(At.data(), dense, path == 1);
+        int expected = 0;
+        for (int r = 0; r < 6; ++r) {
+          if (!(mask >> r & 1)) continue;
+          ASSERT_LT(expected, nd) << "mask " << mask << ", kind " << kind << ", path " << path;
+          EXPECT_EQ(dense[expected], r) << "mask " << mask << ", kind " << kind;
+          ++expected;
+        }
+        EXPECT_EQ(nd, expected) << "mask " << mask << ", kind " << kind << ", path " << path;
+      }
+    }
+  }
+}
+
 TEST(DenseKernels, TheUnitRowPropagationIsTheProductAndAlikeOnBothPaths) {
   // Gn = A G for a 6-row G whose A is the identity but for the listed rows: every column count
   // (the remainders of four and of two), every number of such rows; the unit rows copied exactly,
