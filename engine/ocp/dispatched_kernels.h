@@ -5,8 +5,10 @@
 // with the two-lane kernels of dense_kernels.h, and on x86-64 under the AVX2 target with kernels
 // four lanes wide, chosen at run time by what the CPU has. AVX2 without FMA rounds every product
 // and sum as the two-lane kernels do, in the same order, so both paths give the same bits
-// (docs/design.md, section 6). `avx2 = false` forces the two-lane path (for the tests that check
-// exactly that).
+// (docs/design.md, section 6). The condensing's loops over the six rows of the tractor's model
+// (the unit rows of A_i, G's propagation, the expansion) and H's mirror have a two-lane and an
+// AVX2 body each, written apart, with the same expression for every entry. `avx2 = false`
+// forces the two-lane path (for the tests that check exactly that).
 
 #include <cstddef>
 
