@@ -102,18 +102,11 @@ class Condensing {
       const int k = uColumn(i);          // nonzero columns of G_i: [0, k)
       const Mzz At = A_[i].transpose();  // a local copy (column r: row r of A_i)
       int dense[NZ];
-      int nd = 0;
+      int nd;
       if constexpr (NZ == 6) {
         nd = kernels::nonUnitRows6(At.data(), dense, avx2_kernels_);
       } else {
-        for (int r = 0; r < NZ; ++r) {
-          for (int l = 0; l < NZ; ++l) {
-            if (At(l, r) != (l == r ? 1.0 : 0.0)) {
-              dense[nd++] = r;
-              break;
-            }
-          }
-        }
+        nd = kernels::nonUnitRows<NZ>(At.data(), dense);
       }
       if constexpr (NZ == 6) {
         if (nd < NZ) {
@@ -230,12 +223,7 @@ class Condensing {
     if constexpr (NZ == 6) {
       kernels::addColumns6(G, cols, w.data(), z.data(), avx2_kernels_);
     } else {
-      double s[NZ] = {};
-      for (int c = 0; c < cols; ++c) {
-        const double wc = w(c);
-        for (int r = 0; r < NZ; ++r) s[r] = G[NZ * c + r] * wc + s[r];
-      }
-      for (int r = 0; r < NZ; ++r) z(r) = z(r) + s[r];
+      kernels::addColumns<NZ>(G, cols, w.data(), z.data());
     }
   }
 

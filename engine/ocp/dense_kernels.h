@@ -65,4 +65,33 @@ inline void subScaled(double* y, const double* c, double v, int lo, int hi) {
   if (i < hi) y[i] -= v * c[i];
 }
 
+/// The rows of the nz x nz A that are not unit rows, in increasing order, into `dense`; returns
+/// their count. At holds A transposed (column-major: row r of A is At[nz r .. nz r + nz - 1]);
+/// an entry compares as `!=` does (a NaN makes its row dense, -0 equals 0).
+template <int NZ>
+inline int nonUnitRows(const double* At, int* dense) {
+  int nd = 0;
+  for (int r = 0; r < NZ; ++r) {
+    for (int l = 0; l < NZ; ++l) {
+      if (At[NZ * r + l] != (l == r ? 1.0 : 0.0)) {
+        dense[nd++] = r;
+        break;
+      }
+    }
+  }
+  return nd;
+}
+
+/// z += G w over the first `cols` columns of the nz-row column-major G: each row's sum taken in
+/// column order from +0, s_r = G(r, c) w_c + s_r, and then z_r = z_r + s_r.
+template <int NZ>
+inline void addColumns(const double* G, int cols, const double* w, double* z) {
+  double s[NZ] = {};
+  for (int c = 0; c < cols; ++c) {
+    const double wc = w[c];
+    for (int r = 0; r < NZ; ++r) s[r] = G[NZ * c + r] * wc + s[r];
+  }
+  for (int r = 0; r < NZ; ++r) z[r] = z[r] + s[r];
+}
+
 }  // namespace ft::ocp::kernels

@@ -26,18 +26,7 @@ inline void propagateColumn6(const double* At, const int* dense, int nd, const d
 }
 
 namespace baseline {
-int nonUnitRows6(const double* At, int* dense) {
-  int nd = 0;
-  for (int r = 0; r < 6; ++r) {
-    for (int l = 0; l < 6; ++l) {
-      if (At[6 * r + l] != (l == r ? 1.0 : 0.0)) {
-        dense[nd++] = r;
-        break;
-      }
-    }
-  }
-  return nd;
-}
+int nonUnitRows6(const double* At, int* dense) { return K::nonUnitRows<6>(At, dense); }
 
 // Two columns a lane pair; the six entries of a pair are loaded once for all dense rows.
 void propagateUnitRows6(const double* At, const int* dense, int nd, const double* G, double* Gn,
@@ -63,12 +52,7 @@ void propagateUnitRows6(const double* At, const int* dense, int nd, const double
 }
 
 void addColumns6(const double* G, int cols, const double* w, double* z) {
-  double s[6] = {};
-  for (int c = 0; c < cols; ++c) {
-    const double wc = w[c];
-    for (int r = 0; r < 6; ++r) s[r] = G[6 * c + r] * wc + s[r];
-  }
-  for (int r = 0; r < 6; ++r) z[r] = z[r] + s[r];
+  K::addColumns<6>(G, cols, w, z);
 }
 
 void mirrorLower(double* H, std::ptrdiff_t ldh, int n) {
