@@ -10,6 +10,7 @@ ft_add_test(rk4_sensitivity_test SOURCES rk4_sensitivity_test.cc LIBS ft_vehicle
 ft_add_test(condensing_test SOURCES condensing_test.cc LIBS ft_vehicle)
 ft_add_test(qp_solver_test SOURCES qp_solver_test.cc qp_test_problems.cc LIBS ft_engine)
 ft_add_test(qp_kkt_test SOURCES qp_kkt_test.cc LIBS ft_engine)
+ft_add_test(householder_qr_test SOURCES householder_qr_test.cc LIBS ft_engine)
 ft_add_test(simulator_test SOURCES simulator_test.cc LIBS ft_engine)
 if(FIELDTRACK_BUILD_BENCHMARKS)
   # Google Benchmark program for the QP solver's feedback phase; not registered with CTest.
