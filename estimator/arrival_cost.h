@@ -15,12 +15,12 @@
 //       [ -V_L H_z    0   ]         [  V_L (y_0 - e) ]
 //       [ -W_L X_z   W_L  ]         [ -W_L c         ]
 //
-// M = Q_M R (Householder, in place: engine/ocp/householder_qr.h), rho = Q_M' r; the new root is R's diagonal block in the z_1 columns
-// (rows NZ .. 2 NZ - 1) and the new prior zbar_1 = -P_{L+1}^{-1} rho(NZ .. 2 NZ - 1). On a linear
-// model this is the Kalman filter's predicted mean and (inverse) covariance. The rows of the new
-// root are signed so that its diagonal is non-negative (the factor is then unique).
-// Generic in the sizes so that it can be checked on a linear model; fixed-size storage, no
-// allocation in update().
+// M = Q_M R (Householder, in place: engine/ocp/householder_qr.h), rho = Q_M' r; the new root is
+// R's diagonal block in the z_1 columns (rows NZ .. 2 NZ - 1) and the new prior
+// zbar_1 = -P_{L+1}^{-1} rho(NZ .. 2 NZ - 1). On a linear model this is the Kalman filter's
+// predicted mean and (inverse) covariance. The rows of the new root are signed so that its diagonal
+// is non-negative (the factor is then unique). Generic in the sizes so that it can be checked on a
+// linear model; fixed-size storage, no allocation in update().
 
 #include <Eigen/Core>
 
@@ -61,7 +61,7 @@ class ArrivalCostUpdate {
     r_.template segment<NY>(NZ).noalias() = V_L * (y0 - e);
     r_.template segment<NZ>(NZ + NY).noalias() = -W_L * c;
 
-    ocp::householder::factorInPlace<kRows, kCols>(M_.data(), tau_, tmp_);
+    ocp::householder::factorInPlace<kRows, kCols>(M_.data(), tau_);
     ocp::householder::applyTransposeInPlace<kRows, kCols>(M_.data(), tau_, r_.data());
 
     P_L = M_.template block<NZ, NZ>(NZ, NZ).template triangularView<Eigen::Upper>();
@@ -79,7 +79,6 @@ class ArrivalCostUpdate {
   StackMat M_;  // the stack, then its factor in place
   StackVec r_;
   double tau_[kCols];  // the reflectors' coefficients
-  double tmp_[kCols];  // workspace of the factorization
 };
 
 /// The MHE's instance: z = (x, y, beta, delta, kappa, mu), h_s = (gps x, gps y, delta).

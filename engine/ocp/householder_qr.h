@@ -18,9 +18,9 @@
 //   odd entry last, added to the zero of the result);
 // - with one trailing column, Eigen takes the reduction instead, added to the zero of the result;
 //   in a matrix of fewer than eight columns, the reduction for every trailing column, assigned.
-// HouseholderQrTest checks the bits against Eigen where Eigen's packets are two doubles without
-// FMA (EIGEN_VECTORIZE_SSE2 without AVX or FMA); elsewhere (a native build) the two agree to
-// rounding.
+// The HouseholderQr tests check the bits against Eigen where Eigen's packets are two doubles
+// without FMA (EIGEN_VECTORIZE_SSE2 without AVX or FMA); elsewhere (a native build) the two agree
+// to rounding.
 
 #include <cmath>
 #include <limits>
@@ -68,16 +68,16 @@ inline double kernelDot(const double* a, const double* b, int n) {
   return 0.0 + sum;
 }
 
-/// Unblocked Householder QR in place of the column-major R x C matrix M (leading dimension R,
-/// R >= C): R's upper triangle, the essential parts of the reflectors below the diagonal, their
-/// coefficients in tau[0..C). `tmp` holds C doubles of workspace.
 /// Eigen takes its matrix-vector kernel for the products with the trailing columns when the
 /// matrix has at least this many columns (EIGEN_CACHEFRIENDLY_PRODUCT_THRESHOLD), and a
 /// coefficient-wise product (the reduction's order, assigned) for fewer.
 inline constexpr int kGemvColumns = 8;
 
+/// Unblocked Householder QR in place of the column-major R x C matrix M (leading dimension R,
+/// R >= C): R's upper triangle, the essential parts of the reflectors below the diagonal, their
+/// coefficients in tau[0..C).
 template <int R, int C>
-void factorInPlace(double* M, double* tau, double* tmp) {
+void factorInPlace(double* M, double* tau) {
   static_assert(R >= C && C > 0, "tall or square matrices");
   static_assert(C <= 48, "Eigen blocks the QR of more than 48 columns");
   constexpr double kTiny = std::numeric_limits<double>::min();
@@ -101,16 +101,13 @@ void factorInPlace(double* M, double* tau, double* tmp) {
     v[0] = beta;
     tau[k] = t;
 
-    // The reflector on the trailing columns k + 1.., rows k..
+    // The reflector on the trailing columns k + 1.., rows k.. (at least two rows where there is
+    // a trailing column, as R >= C).
     const int cols = C - k - 1;
-    if (cols == 0) continue;
-    if (len == 1) {
-      for (int j = k + 1; j < C; ++j) M[j * R + k] *= 1.0 - t;
-      continue;
-    }
-    if (t == 0.0) continue;
+    if (cols == 0 || t == 0.0) continue;
     const double* e = v + 1;
     const int n = len - 1;
+    double tmp[C];
     for (int j = 0; j < cols; ++j) {
       const double* col = M + (k + 1 + j) * R + k + 1;
       if (C < kGemvColumns)

@@ -33,8 +33,8 @@ void expectLikeEigen(const Case<R, C>& c, const char* what) {
 
   Eigen::Matrix<double, R, C> M = c.M;
   Eigen::Matrix<double, R, 1> r = c.r;
-  double tau[C], tmp[C];
-  householder::factorInPlace<R, C>(M.data(), tau, tmp);
+  double tau[C];
+  householder::factorInPlace<R, C>(M.data(), tau);
   householder::applyTransposeInPlace<R, C>(M.data(), tau, r.data());
 
   if (kSameBits) {
@@ -110,8 +110,8 @@ TEST(HouseholderQr, AColumnWithoutATailTakesNoReflection) {
   c.M.col(0).tail(14).setZero();  // column 0 is already triangular: tau 0
   c.M.col(3).setZero();           // a zero column: tau 0 from the reduction as well
   Eigen::Matrix<double, 15, 12> M = c.M;
-  double tau[12], tmp[12];
-  householder::factorInPlace<15, 12>(M.data(), tau, tmp);
+  double tau[12];
+  householder::factorInPlace<15, 12>(M.data(), tau);
   EXPECT_EQ(tau[0], 0.0);
   EXPECT_EQ(M(0, 0), c.M(0, 0));
   expectLikeEigen(c, "zero tails");
@@ -121,8 +121,8 @@ TEST(HouseholderQr, TheFactorReproducesTheMatrix) {
   RandomStream rng(34, "householder_qr_product");
   const Case<15, 12> c = arrivalCase(rng, true);
   Eigen::Matrix<double, 15, 12> M = c.M;
-  double tau[12], tmp[12];
-  householder::factorInPlace<15, 12>(M.data(), tau, tmp);
+  double tau[12];
+  householder::factorInPlace<15, 12>(M.data(), tau);
   // Q R, with Q applied as the reflectors in reverse order to R's columns.
   Eigen::Matrix<double, 15, 12> QR = M.triangularView<Eigen::Upper>();
   for (int k = 11; k >= 0; --k) {
