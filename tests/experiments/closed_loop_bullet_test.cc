@@ -177,5 +177,27 @@ TEST(ClosedLoopBullet, ActuationPeriodsUpTo200msDriveTheTractorAsCommanded) {
   }
 }
 
+// The physics rate is converged at the default 1 kHz: on the paper field, doubling it moves
+// no run's strip or turn mean by more than 0.6 / 0.7 mm over 20 seeds, and 400 Hz none by more
+// than 1.1 / 1.7 mm (docs/results.md, "The physics rate"). Asserted on every one of three seeds,
+// each run at all three rates, with about twice the measured differences as the bound.
+TEST(ClosedLoopBullet, ThePaperFieldsErrorsAreConvergedInThePhysicsRate) {
+  for (int seed = 1; seed <= 3; ++seed) {
+    const auto at = [&](const char* rate_hz) {
+      return runScenario(scenario("paper", seed, {{"physics.rate_hz", rate_hz}}))
+          .metrics.time_error_true;
+    };
+    const auto base = at("1000");
+    for (const auto& [rate, bound_m] : {std::pair{"2000", 0.0015}, std::pair{"400", 0.003}}) {
+      const auto e = at(rate);
+      std::printf("seed %d, %s Hz against 1 kHz: strips %+.4f m, turns %+.4f m\n", seed, rate,
+                  e.strips.mean - base.strips.mean, e.headlands.mean - base.headlands.mean);
+      EXPECT_NEAR(e.strips.mean, base.strips.mean, bound_m) << "seed " << seed << ", " << rate;
+      EXPECT_NEAR(e.headlands.mean, base.headlands.mean, bound_m)
+          << "seed " << seed << ", " << rate;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ft
