@@ -1,5 +1,6 @@
 #include "engine/csv_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <limits>
 #include <system_error>
@@ -35,9 +36,13 @@ long decimalOrder(std::string_view number) {
   if (e != std::string_view::npos) {
     const bool negative = number[e + 1] == '-';
     const char* digits = number.data() + e + 1 + (negative || number[e + 1] == '+');
+    // Exponents beyond a quarter of a long's range (far beyond any double's) are clamped to it,
+    // so that neither the sign change nor adding the mantissa's digit count can overflow.
+    constexpr long kHuge = std::numeric_limits<long>::max() / 4;
     if (std::from_chars(digits, number.data() + number.size(), exponent).ec != std::errc()) {
-      exponent = std::numeric_limits<long>::max() / 2;  // more digits than a long holds
+      exponent = kHuge;  // more digits than a long holds
     }
+    exponent = std::clamp(exponent, -kHuge, kHuge);
     if (negative) exponent = -exponent;
   }
   const std::size_t point = std::min(mantissa.find('.'), mantissa.size());

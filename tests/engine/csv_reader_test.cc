@@ -74,7 +74,13 @@ TEST(ParseCsvNumber, ReadsEveryPrintfSpellingAndOutOfRangeMagnitudes) {
                                                   {"0.00001e-320", 0.0},
                                                   {"123456e+400", inf},
                                                   {"1e-99999999999999999999999", 0.0},
-                                                  {"1e+99999999999999999999999", inf}};
+                                                  {"1e+99999999999999999999999", inf},
+                                                  // Exponents at a long's limits, to which the
+                                                  // digit count is added without overflow.
+                                                  {"-1.5e9223372036854775807", -inf},
+                                                  {"12.5e+9223372036854775807", inf},
+                                                  {"0.001e-9223372036854775807", 0.0},
+                                                  {"1e-9223372036854775808", 0.0}};
   for (const auto& [text, expected] : cases) {
     double v = 0.0;
     EXPECT_TRUE(parseCsvNumber(text, v)) << text;
