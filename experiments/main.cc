@@ -398,10 +398,18 @@ void add(CLI::App& root, TuneCommand& c) {
 int execute(const TuneCommand& c) {
   const ft::Scenario sc = resolveScenario(c.scenario);
   const ft::TuneResult t = ft::tuneController(sc, c.seeds, c.rounds, c.keys);
-  std::printf("tuning %s over %d seeds: %.4f m -> %.4f m in %d evaluations\n",
+  std::printf("tuning %s over %d seeds: %.4f m -> %.4f m in %d evaluations, %d round%s\n",
               sc.getString("controller").c_str(), c.seeds, t.initial_objective_m, t.objective_m,
-              t.evaluations);
+              t.evaluations, t.rounds, t.rounds == 1 ? "" : "s");
   for (const std::string& l : t.log) std::printf("  %s\n", l.c_str());
+  if (t.converged) {
+    std::printf("  converged: no step of any gain improves the score\n");
+  } else {
+    std::printf(
+        "  not converged: stopped at --rounds %d with a gain still moving; more rounds may "
+        "improve the score\n",
+        c.rounds);
+  }
   for (const auto& [k, v] : t.gains) std::printf("  --set %s=%g\n", k.c_str(), v);
   return 0;
 }

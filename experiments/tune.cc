@@ -67,6 +67,7 @@ TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
   ++r.evaluations;
   const double factors[] = {std::sqrt(2.0), 1.0 / std::sqrt(2.0)};
   for (int round = 0; round < max_rounds; ++round) {
+    ++r.rounds;
     bool moved = false;
     for (const std::string& key : keys) {
       for (double f : factors) {
@@ -89,7 +90,10 @@ TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
         }
       }
     }
-    if (!moved) break;
+    if (!moved) {
+      r.converged = true;
+      break;
+    }
   }
   for (const std::string& key : keys) r.gains.emplace_back(key, best.getDouble(key));
   r.objective_m = f_best;

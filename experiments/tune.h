@@ -20,6 +20,13 @@ struct TuneResult {
   double objective_m = 0.0;
   double initial_objective_m = 0.0;
   int evaluations = 0;
+  /// Sweeps over the gains the search ran (at most max_rounds).
+  int rounds = 0;
+  /// The last sweep moved no gain: no single step of 2^(+-1/2) on any gain (within its key's
+  /// bounds) improves the objective. False where the search stopped at max_rounds while still
+  /// moving, so more rounds may still improve it (a comparison of controllers tuned with one
+  /// budget is only as fair as their searches are finished).
+  bool converged = false;
   std::vector<std::string> log;  ///< one line per accepted move
 };
 

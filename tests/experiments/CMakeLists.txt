@@ -57,6 +57,7 @@ set_target_properties(plugin_test PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(plugin_test fieldtrack test_hold_plugin test_old_plugin test_not_a_plugin
                  test_bad_key_plugin)
 ft_add_test(registry_test SOURCES registry_test.cc LIBS ft_experiments)
+ft_add_test(tune_test SOURCES tune_test.cc LIBS ft_experiments)
 ft_add_test(outputs_doc_test USES_STD_REGEX SOURCES outputs_doc_test.cc LIBS ft_experiments)
 target_compile_definitions(outputs_doc_test PRIVATE FIELDTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ft_add_test(replay_test SOURCES replay_test.cc batch_test_support.cc LIBS ft_experiments nlohmann_json::nlohmann_json)

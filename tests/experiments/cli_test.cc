@@ -102,6 +102,11 @@ TEST(Cli, TuneKeysAreCheckedAndAreTheOnesSearched) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("--set nmpc.lateral_weight_factor="), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("nmpc.weight_u"), std::string::npos) << r.output;
+  // It says how far the search went and whether it finished.
+  EXPECT_NE(r.output.find("evaluations, 1 round\n"), std::string::npos) << r.output;
+  const bool converged = r.output.find("  converged: no step of any gain") != std::string::npos;
+  const bool cut_off = r.output.find("  not converged: stopped at --rounds 1") != std::string::npos;
+  EXPECT_NE(converged, cut_off) << r.output;
 }
 
 TEST(Cli, ScenarioFileErrorNamesFileLineAndKey) {
