@@ -379,6 +379,7 @@ struct TuneCommand {
   ScenarioArgs scenario;
   int seeds = 5, rounds = 10;
   std::vector<std::string> keys;
+  bool json = false;
 };
 
 void add(CLI::App& root, TuneCommand& c) {
@@ -393,15 +394,25 @@ void add(CLI::App& root, TuneCommand& c) {
       ->add_option("--keys", c.keys,
                    "the keys to search, comma-separated, instead of the controller's own")
       ->delimiter(',');
+  c.app->add_flag("--json", c.json,
+                  "print one JSON object: the search's rounds, convergence, scores, gains and "
+                  "steps, with the resolved scenario");
 }
 
 int execute(const TuneCommand& c) {
   const ft::Scenario sc = resolveScenario(c.scenario);
   const ft::TuneResult t = ft::tuneController(sc, c.seeds, c.rounds, c.keys);
+  if (c.json) {
+    std::cout << ft::tuneJson(sc, c.seeds, c.rounds, t).dump(2) << "\n";
+    return 0;
+  }
   std::printf("tuning %s over %d seeds: %.4f m -> %.4f m in %d evaluations, %d round%s\n",
               sc.getString("controller").c_str(), c.seeds, t.initial_objective_m, t.objective_m,
               t.evaluations, t.rounds, t.rounds == 1 ? "" : "s");
-  for (const std::string& l : t.log) std::printf("  %s\n", l.c_str());
+  for (const ft::TuneMove& m : t.moves) {
+    std::printf("  %s %g -> %g: %.4f m -> %.4f m\n", m.key.c_str(), m.from, m.to,
+                m.objective_before_m, m.objective_after_m);
+  }
   if (t.converged) {
     std::printf("  converged: no step of any gain improves the score\n");
   } else {

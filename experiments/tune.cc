@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "controller/controller_registry.h"
 #include "experiments/run.h"
+#include "fieldtrack/version.h"
 
 namespace ft {
 
@@ -79,10 +79,7 @@ TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
         const double obj = tuneObjective(trial, seeds);
         ++r.evaluations;
         if (obj < f_best) {
-          char line[256];
-          std::snprintf(line, sizeof line, "%s %g -> %g: %.4f m -> %.4f m", key.c_str(),
-                        best.getDouble(key), v, f_best, obj);
-          r.log.push_back(line);
+          r.moves.push_back(TuneMove{key, best.getDouble(key), v, f_best, obj});
           best = trial;
           f_best = obj;
           moved = true;
@@ -98,6 +95,34 @@ TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
   for (const std::string& key : keys) r.gains.emplace_back(key, best.getDouble(key));
   r.objective_m = f_best;
   return r;
+}
+
+nlohmann::json tuneJson(const Scenario& base, int seeds, int max_rounds, const TuneResult& r) {
+  nlohmann::json j;
+  j["fieldtrack_version"] = versionString();
+  j["controller"] = base.getString("controller");
+  j["seeds"] = seeds;
+  j["first_seed"] = base.getInt("seed");
+  j["max_rounds"] = max_rounds;
+  j["rounds"] = r.rounds;
+  j["converged"] = r.converged;
+  j["evaluations"] = r.evaluations;
+  j["initial_objective_m"] = r.initial_objective_m;
+  j["objective_m"] = r.objective_m;
+  nlohmann::json gains = nlohmann::json::object();
+  for (const auto& [key, value] : r.gains) gains[key] = value;
+  j["gains"] = gains;
+  nlohmann::json moves = nlohmann::json::array();
+  for (const TuneMove& m : r.moves) {
+    moves.push_back({{"key", m.key},
+                     {"from", m.from},
+                     {"to", m.to},
+                     {"objective_before_m", m.objective_before_m},
+                     {"objective_after_m", m.objective_after_m}});
+  }
+  j["moves"] = moves;
+  j["scenario"] = base.toJson();
+  return j;
 }
 
 }  // namespace ft

@@ -15,6 +15,13 @@
 
 namespace ft {
 
+/// One accepted step of the search.
+struct TuneMove {
+  std::string key;
+  double from = 0.0, to = 0.0;                               ///< the gain before, after
+  double objective_before_m = 0.0, objective_after_m = 0.0;  ///< the score before, after [m]
+};
+
 struct TuneResult {
   std::vector<std::pair<std::string, double>> gains;  ///< key, tuned value
   double objective_m = 0.0;
@@ -27,7 +34,7 @@ struct TuneResult {
   /// moving, so more rounds may still improve it (a comparison of controllers tuned with one
   /// budget is only as fair as their searches are finished).
   bool converged = false;
-  std::vector<std::string> log;  ///< one line per accepted move
+  std::vector<TuneMove> moves;  ///< the accepted steps, in order
 };
 
 /// The gains tuned for `controller`: the tunable keys it registers (ScenarioError if none).
@@ -45,5 +52,10 @@ std::vector<std::string> tuneKeys(const std::string& controller,
 /// The coordinate search over `keys` (tuneKeys(controller, {}) where empty).
 TuneResult tuneController(const Scenario& base, int seeds, int max_rounds,
                           const std::vector<std::string>& keys = {});
+
+/// `fieldtrack tune --json`: the search's budget and outcome (rounds, converged, the scores, the
+/// gains and every accepted step) with the seeds it scored on and the resolved scenario it
+/// started from, so that the tuning can be rerun and its gains checked.
+nlohmann::json tuneJson(const Scenario& base, int seeds, int max_rounds, const TuneResult& r);
 
 }  // namespace ft

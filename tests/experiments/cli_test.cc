@@ -109,6 +109,37 @@ TEST(Cli, TuneKeysAreCheckedAndAreTheOnesSearched) {
   EXPECT_NE(converged, cut_off) << r.output;
 }
 
+// `tune --json`: the search's budget and outcome with the scenario it started from.
+TEST(Cli, TuneJsonRecordsTheSearchAndItsScenario) {
+  const Result r = fieldtrack(
+      "tune --json --set plant=kinematic --set estimator=truth --set controller=pure_pursuit "
+      "--set tracker.steer_gain_1ps=1.25 --seed 4 --seeds 2 --rounds 2 --keys "
+      "tracker.steer_gain_1ps");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j.at("controller"), "pure_pursuit");
+  EXPECT_EQ(j.at("seeds"), 2);
+  EXPECT_EQ(j.at("first_seed"), 4);
+  EXPECT_EQ(j.at("max_rounds"), 2);
+  const int rounds = j.at("rounds");
+  EXPECT_GE(rounds, 1);
+  EXPECT_LE(rounds, 2);
+  const nlohmann::json& moves = j.at("moves");
+  // With one key a sweep moves it once or not at all; the search converged only if its last
+  // sweep did not move.
+  EXPECT_EQ(j.at("converged").get<bool>(), static_cast<int>(moves.size()) < rounds);
+  ASSERT_FALSE(moves.empty()) << "from a quarter of the default gain the first sweep moves";
+  EXPECT_EQ(moves.back().at("to").get<double>(),
+            j.at("gains").at("tracker.steer_gain_1ps").get<double>());
+  EXPECT_EQ(moves.back().at("objective_after_m").get<double>(),
+            j.at("objective_m").get<double>());
+  EXPECT_LT(j.at("objective_m").get<double>(), j.at("initial_objective_m").get<double>());
+  // The scenario the search started from, resolved.
+  EXPECT_EQ(j.at("scenario").at("seed"), 4);
+  EXPECT_EQ(j.at("scenario").at("plant"), "kinematic");
+  EXPECT_EQ(j.at("scenario").at("tracker").at("steer_gain_1ps").get<double>(), 1.25);
+}
+
 TEST(Cli, ScenarioFileErrorNamesFileLineAndKey) {
   const fs::path dir = tempDir("ft_cli_yaml");
   fs::create_directories(dir);
