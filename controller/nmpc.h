@@ -55,7 +55,8 @@ struct NmpcOptions {
   double speed_min_mps = 0.0;                         ///< u1 lower bound [m/s]
   /// u1 upper bound [m/s]. 2 m/s, 1.33 times the paper's 1.5 m/s: in soft soil a wheel asked
   /// for more speed digs in rather than pulls, kappa falls, the adaptive controller asks for still
-  /// more (slip runaway; with 3 m/s every adaptive estimator ran away on `mud`).
+  /// more (slip runaway; with 3 m/s either adaptive estimator's loop ran away on 2 of 8 `mud`
+  /// seeds, docs/results.md).
   double speed_max_mps = 2.0;
   double soft_penalty = 1000.0;      ///< rho, exact-penalty weight of the slack [1/rad]
   double slack_weight = 1.0;         ///< w_s, keeps the QP strictly convex [1/rad^2]
