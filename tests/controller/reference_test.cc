@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -55,8 +56,14 @@ constexpr double kSteeringRateLimit_radps = 35.0 * kDeg;
 constexpr double kSteeringAngleLimit_rad = 35.0 * kDeg;
 
 /// Writes a file into the test's temporary directory and returns its path.
+/// Writes text to a file named after the running test and `name`: ctest runs every test (and
+/// every instance of a parameterized one) in its own process, in parallel, so two tests must never
+/// share a path.
 std::string writeFile(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "reference_test_" + name;
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string tag = std::string(test->test_suite_name()) + "." + test->name();
+  std::replace(tag.begin(), tag.end(), '/', '_');
+  const std::string path = ::testing::TempDir() + "reference_test_" + tag + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
