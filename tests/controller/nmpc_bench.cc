@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "controller/nmpc.h"
+#include "engine/ocp/riccati.h"
 
 namespace ft {
 namespace {
@@ -81,13 +82,13 @@ void BM_Rk4WithSensitivities15Intervals(benchmark::State& st) {
 }
 BENCHMARK(BM_Rk4WithSensitivities15Intervals);
 
-// The condensing alone (N = 15, the NMPC's two position rows per node), on RK4 linearizations
-// along a turn; with the fixed initial state (H for the inputs only) as the NMPC condenses.
-template <bool kFixedInitialState>
-void BM_Condense15(benchmark::State& st) {
+using Cond15 = ocp::Condensing<kNz, kNu, 2>;
+
+/// The NMPC's problem (N = 15): RK4 linearizations along a turn, its two position rows per node
+/// (the last node's weighted by the terminal weight) and its input rows.
+void linearizeTurn(Cond15& cond) {
   const KinematicModel model;
   const Nmpc::Integrator F(model, 0.2, 1);
-  ocp::Condensing<kNz, kNu, 2> cond(15);
   AugVec z = augment(StateVec(0, 0.1, 0.05, 10 * kDeg), ParamVec(0.9, 0.8)), zn;
   for (int i = 0; i <= 15; ++i) {
     cond.Rz(i).setZero();
@@ -100,6 +101,14 @@ void BM_Condense15(benchmark::State& st) {
     cond.q0(i).setConstant(0.01);
     z = zn;
   }
+}
+
+// The condensing alone (N = 15, the NMPC's two position rows per node), on RK4 linearizations
+// along a turn; with the fixed initial state (H for the inputs only) as the NMPC condenses.
+template <bool kFixedInitialState>
+void BM_Condense15(benchmark::State& st) {
+  Cond15 cond(15);
+  linearizeTurn(cond);
   for (auto _ : st) {
     cond.condense(kFixedInitialState);
     benchmark::DoNotOptimize(cond.H().data());
@@ -114,6 +123,43 @@ void BM_QpFactorize31(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(qp.factorize(l.nmpc.lastQp().H));
 }
 BENCHMARK(BM_QpFactorize31);
+
+// The two routes to the unconstrained step, on the same linearization: the dense one the NMPC
+// takes in its preparation (condense with the initial state fixed, then the inputs' H = L L' and
+// J0 = L^{-T} of the dual active-set QP), and the backward Riccati recursion
+// (engine/ocp/riccati.h), whose forward rollout is the feedback's share.
+void BM_DenseCondenseAndFactorize15(benchmark::State& st) {
+  Cond15 cond(15);
+  linearizeTurn(cond);
+  ocp::DenseQpSolver qp(30, 30);
+  for (auto _ : st) {
+    cond.condense(true);
+    benchmark::DoNotOptimize(qp.factorize(cond.H().bottomRightCorner(30, 30)));
+  }
+}
+BENCHMARK(BM_DenseCondenseAndFactorize15);
+
+void BM_RiccatiFactorize15(benchmark::State& st) {
+  Cond15 cond(15);
+  linearizeTurn(cond);
+  ocp::RiccatiRecursion<kNz, kNu, 2> ric(15);
+  for (auto _ : st) benchmark::DoNotOptimize(ric.factorize(cond));
+}
+BENCHMARK(BM_RiccatiFactorize15);
+
+void BM_RiccatiSolve15(benchmark::State& st) {
+  Cond15 cond(15);
+  linearizeTurn(cond);
+  ocp::RiccatiRecursion<kNz, kNu, 2> ric(15);
+  ric.factorize(cond);
+  Eigen::Matrix<double, 30, 1> du;
+  const AugVec dz0 = AugVec::Constant(0.01);
+  for (auto _ : st) {
+    ric.solve(cond, dz0, du);
+    benchmark::DoNotOptimize(du.data());
+  }
+}
+BENCHMARK(BM_RiccatiSolve15);
 
 }  // namespace
 }  // namespace ft
