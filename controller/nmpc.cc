@@ -25,6 +25,8 @@ NmpcT<Model>::NmpcT(const Model& model, const NmpcOptions& options)
       cond_(options.horizon),
       qp_solver_(kNu * options.horizon + 1, 2 * options.horizon,
                  ocp::QpOptions{options.max_qp_iterations}),
+      riccati_(options.horizon),
+      dz_(options.horizon + 1, Vz::Zero()),
       ref_xy_(Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, options.horizon + 1)),
       ref_heading_(Eigen::VectorXd::Zero(options.horizon + 1)),
       z_(options.horizon + 1, Vz::Zero()),
@@ -108,6 +110,9 @@ void NmpcT<Model>::initialize(const Vz& z0, double u1_guess_mps) {
   u1_hat_prep_ = u1_guess_mps;
   stats_ = NmpcStats{};
   prepared_ = false;
+  riccati_prepared_ = false;
+  dense_next_ = false;
+  riccati_expansion_ = false;
 }
 
 template <class Model>
@@ -124,9 +129,6 @@ void NmpcT<Model>::linearize(bool extend) {
     cond_.r0(i) = cond_.Rz(i).col(Ix::x) * (z_[i](Ix::x) - ref_xy_(0, i)) +
                   cond_.Rz(i).col(Ix::y) * (z_[i](Ix::y) - ref_xy_(1, i));
   }
-  // z0 is embedded (fixed in feedback): H is needed for the inputs only. prepare() mirrors H
-  // as it copies it into the QP.
-  cond_.condense(true, false);
 }
 
 template <class Model>
@@ -143,6 +145,10 @@ template <class Model>
 void NmpcT<Model>::expandStates() {
   if (!expansion_pending_) return;
   expansion_pending_ = false;
+  if (riccati_expansion_) {  // the Riccati step's rollout is G_i w + e_i
+    for (int i = 1; i <= N_; ++i) z_[i] += dz_[i];
+    return;
+  }
   for (int i = 1; i <= N_; ++i) {
     // Every row at once, each row's sum the expression of expansionRow(), so that a compiler
     // that contracts it into fused multiply-adds does so in both.
@@ -161,7 +167,22 @@ void NmpcT<Model>::prepare(bool shift) {
   // On a shift the new last state is the integration of the last interval, which the
   // linearization does anyway (its gap is then zero).
   linearize(shift);
+  riccati_prepared_ = false;
+  if (options_.riccati_step && !dense_next_) {
+    // q0_i(u1) = sqrt(w_u1) (u1_i - u1_hat): the input gradient moves by -w_u1 per unit of u1_hat.
+    riccati_prepared_ = riccati_.factorize(cond_, options_.levenberg_marquardt,
+                                           ControlVec(-options_.weight_u1, 0.0));
+    prepared_ = riccati_prepared_;
+    if (riccati_prepared_) return;
+  }
+  prepareDenseQp();
+}
 
+template <class Model>
+void NmpcT<Model>::prepareDenseQp() {
+  // z0 is embedded (fixed in feedback): H is needed for the inputs only, mirrored as it is
+  // copied into the QP.
+  cond_.condense(true, false);
   const int nu = kNu * N_, n = nu + 1;
   // The input block of the condensed H (its lower triangle), mirrored as it is copied.
   const Eigen::MatrixXd& H = cond_.H();
@@ -184,8 +205,43 @@ void NmpcT<Model>::prepare(bool shift) {
 }
 
 template <class Model>
+bool NmpcT<Model>::riccatiStep(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w) {
+  const int nu = kNu * N_;
+  const Vz dz0 = z0 - z_[0];
+  riccati_.solve(cond_, dz0, w.tail(nu), u1_hat_mps - u1_hat_prep_, &dz_);
+  // The QP's bounds and steering-angle rows at the slack's bound s = 0: where the unconstrained
+  // step keeps them all, it is the QP's solution.
+  const double rate = options_.steer_rate_max_radps, dmax = options_.steer_angle_max_rad;
+  for (int i = 0; i < N_; ++i) {
+    const double u1 = u_[i](Ix::u1) + w(NZ + kNu * i + Ix::u1);
+    const double u2 = u_[i](Ix::u2) + w(NZ + kNu * i + Ix::u2);
+    if (!(u1 >= options_.speed_min_mps && u1 <= options_.speed_max_mps)) return false;
+    if (!(std::abs(u2) <= rate)) return false;
+    if (!(std::abs(z_[i + 1](Ix::delta) + dz_[i + 1](Ix::delta)) <= dmax)) return false;
+  }
+  w.head<NZ>() = dz0;
+  stats_.qp_status = ocp::QpStatus::kOptimal;
+  stats_.qp_iterations = 0;
+  stats_.active_constraints = 1;  // the slack's bound
+  stats_.slack_rad = 0.0;
+  stats_.riccati_step = true;
+  return true;
+}
+
+template <class Model>
 bool NmpcT<Model>::solveQp(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w) {
   const int nu = kNu * N_, n = nu + 1;
+  if (riccati_prepared_) {
+    if (riccatiStep(z0, u1_hat_mps, w)) return true;
+    // A constraint is active: the dense route, prepared now, and in the next preparations for
+    // as long as the QP keeps one active.
+    riccati_prepared_ = false;
+    prepareDenseQp();
+    if (!prepared_) {
+      stats_.qp_status = ocp::QpStatus::kNotConvex;
+      return false;
+    }
+  }
   Vz dz0 = z0 - z_[0];
   qp_.g.head(nu) = cond_.g().tail(nu);
   cond_.addInitialStateGradient(dz0, qp_.g.head(nu));
@@ -212,12 +268,15 @@ bool NmpcT<Model>::solveQp(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w) 
   stats_.qp_status = status;
   stats_.qp_iterations = qp_solver_.stats().iterations;
   stats_.active_constraints = qp_solver_.stats().active_constraints;
+  dense_next_ = true;
   if (status != ocp::QpStatus::kOptimal) return false;
   const auto x = qp_solver_.x();
   if (!x.allFinite()) return false;
   w.head<NZ>() = dz0;
   w.tail(nu) = x.head(nu);
   stats_.slack_rad = x(n - 1);
+  // Only the slack's bound active: the next preparation may take the Riccati route again.
+  dense_next_ = !(stats_.active_constraints == 1 && stats_.slack_rad == 0.0);
   return true;
 }
 
@@ -227,6 +286,7 @@ Command NmpcT<Model>::feedback(const Vz& z0, double u1_hat_mps) {
   // starts from the expanded plan, as the preparation would.
   expandStates();
   stats_.fallback = false;
+  stats_.riccati_step = false;
   // The plan's steering angles as they stand: what a failed or stopped sample reports.
   double plan_delta = 0.0;
   for (int i = 1; i <= N_; ++i) plan_delta = std::max(plan_delta, std::abs(z_[i](Ix::delta)));
@@ -250,9 +310,12 @@ Command NmpcT<Model>::feedback(const Vz& z0, double u1_hat_mps) {
     // are needed now, for its health.
     z_[0] = z0;
     expansion_pending_ = true;
+    riccati_expansion_ = stats_.riccati_step;
     double max_delta = 0.0;
     for (int i = 1; i <= N_; ++i) {
-      const double delta = (z_[i](Ix::delta) + expansionRow(i, Ix::delta)) + cond_.e(i)(Ix::delta);
+      const double delta = riccati_expansion_ ? z_[i](Ix::delta) + dz_[i](Ix::delta)
+                                              : (z_[i](Ix::delta) + expansionRow(i, Ix::delta)) +
+                                                    cond_.e(i)(Ix::delta);
       max_delta = std::max(max_delta, std::abs(delta));
     }
     stats_.plan_max_abs_delta_rad = max_delta;

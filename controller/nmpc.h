@@ -2,7 +2,8 @@
 // The paper's NMPC (Kraus et al. 2013, Sec. 4.1, Eq. 5; docs/design.md, section 5), solved by one
 // real-time iteration per sample (Sec. 4.2; docs/design.md, section 6): multiple shooting,
 // generalized Gauss–Newton, full condensing, a dense dual active-set QP on the factor from
-// the preparation.
+// the preparation; or, with NmpcOptions::riccati_step, a Riccati recursion's step wherever no
+// constraint but the slack's bound is active (engine/ocp/riccati.h).
 //
 //   min  1/2 ( sum_{i=0}^{N-1} |s_i - m(x_i, u_i)|^2_D + |(x_ref, y_ref)_N - (x, y)_N|^2_E )
 //        + rho s + 1/2 w_s s^2
@@ -29,6 +30,7 @@
 #include "controller/wheel_lag_model.h"
 #include "engine/ocp/condensing.h"
 #include "engine/ocp/qp_solver.h"
+#include "engine/ocp/riccati.h"
 #include "engine/ocp/rk4_sensitivity.h"
 #include "engine/types.h"
 #include "vehicle/kinematic_model.h"
@@ -65,6 +67,10 @@ struct NmpcOptions {
   /// catch-up at a run's start holds up to about 60 of them and takes up to 159 iterations.
   int max_qp_iterations = 400;
   int max_failures = 15;  ///< failed samples in a row before the safe stop [-]
+  /// The step by the Riccati recursion (engine/ocp/riccati.h) while no constraint but the
+  /// slack's bound is active, the dense QP where one is (docs/design.md, section 6); false: the
+  /// dense QP every sample, full condensing as the paper's.
+  bool riccati_step = false;
 };
 
 /// Solver health of the last feedback phase.
@@ -80,9 +86,12 @@ struct NmpcStats {
   /// Largest |delta_i|, i = 1..N, of the plan after the last feedback (the new plan's, or on a
   /// failure the shifted previous one's).
   double plan_max_abs_delta_rad = 0.0;
+  /// The last feedback's step was the Riccati recursion's (no QP solved: qp_iterations 0).
+  bool riccati_step = false;
 };
 
-/// The QP of the last feedback phase, kept so tests can check its optimality conditions.
+/// The QP of the last feedback phase that solved one (a Riccati step solves none), kept so tests
+/// can check its optimality conditions.
 struct NmpcQp {
   Eigen::MatrixXd H, A;
   Eigen::VectorXd g, lb, ub, lbA, ubA;
@@ -114,7 +123,8 @@ class NmpcT {
 
   /// Preparation phase: apply the last feedback's expansion of the states, shift the previous
   /// solution (if `shift`), integrate and linearize along the guess, condense, factorize the
-  /// condensed Hessian. No allocation.
+  /// condensed Hessian (with riccati_step, while the last QP had no constraint active but the
+  /// slack's bound: the Riccati recursion's backward pass instead). No allocation.
   void prepare(bool shift = true);
 
   /// Feedback phase: embed z0 = (x_hat, p_hat) and the speed reference u1_hat, solve the QP, and
@@ -150,6 +160,12 @@ class NmpcT {
   // the integration of the last interval.
   void linearize(bool extend);
   bool solveQp(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w);
+  // The dense route's preparation on the current linearization: condense, the QP's H and
+  // steering-angle rows, factorize. Sets prepared_.
+  void prepareDenseQp();
+  // The Riccati recursion's step from z0, into w; false where it breaks a bound or a
+  // steering-angle row (the QP's solution then has an active constraint) or is not finite.
+  bool riccatiStep(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w);
   // Node i's position weight, its sqrt as a 2x2 block: diag(sqrt(D_x), sqrt(D_y)) or, with
   // lateral_weight_factor != 1, diag(sqrt(w), sqrt(f w)) R(psi_ref,i).
   Eigen::Matrix2d positionRows(int i) const;
@@ -168,6 +184,11 @@ class NmpcT {
   Integrator integrator_;
   ocp::Condensing<NZ, kNu, 2> cond_;
   ocp::DenseQpSolver qp_solver_;
+  ocp::RiccatiRecursion<NZ, kNu, 2> riccati_;
+  std::vector<Vz> dz_;              // the Riccati step's states dz_0..dz_N (its expansion)
+  bool riccati_prepared_ = false;   // this preparation took the Riccati route
+  bool dense_next_ = false;         // the last QP had an active constraint: prepare dense
+  bool riccati_expansion_ = false;  // the pending expansion is dz_, not G_i w + e_i
 
   Eigen::Matrix<double, 2, Eigen::Dynamic> ref_xy_;
   Eigen::VectorXd ref_heading_;

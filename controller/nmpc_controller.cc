@@ -158,6 +158,7 @@ NmpcOptions nmpcOptionsFrom(const ScenarioReader& sc) {
   o.soft_penalty = sc.getDouble("nmpc.soft_penalty");
   o.levenberg_marquardt = sc.getDouble("nmpc.levenberg_marquardt");
   o.max_qp_iterations = static_cast<int>(sc.getInt("nmpc.max_qp_iterations"));
+  o.riccati_step = sc.getBool("nmpc.riccati_step");
   o.max_failures = o.horizon;
   if (o.speed_min_mps > o.speed_max_mps) {
     throw ScenarioError("scenario", "nmpc.speed_min_mps",
@@ -187,6 +188,7 @@ ControllerComponent nmpcComponent() {
     real("nmpc.soft_penalty", "1/rad", 1000.0, closed(0, 1e9), "exact-penalty weight on the steering-angle slack"),
     real("nmpc.levenberg_marquardt", "", 0.0, closed(0, 1e6), "Levenberg-Marquardt term added to the Gauss-Newton Hessian's diagonal"),
     integer("nmpc.max_qp_iterations", 400, closed(1, 10000), "iteration limit of the QP solver in one sample (at N = 30 a run's start takes up to 121-159)"),
+    flag("nmpc.riccati_step", false, "the step by a Riccati recursion while no constraint but the steering slack's bound is active, the dense QP (full condensing) where one is; false = the dense QP every sample, as the paper"),
     real("nmpc.lateral_integral_gain_1ps", "1/s", 0.0, closed(0, 10), "offset-free tracking: gain k_i of the estimated lateral offset's integral that shifts the references sideways; 0 = off (the paper's)"),
     real("nmpc.lateral_integral_max_m", "m", 0.3, closed(0, 5), "offset-free tracking: bound of the references' sideways shift"),
     real("nmpc.wheel_observer_gain", "", 1.0, aboveUpTo(0, 1), "the wheel-speed loop in the prediction model: gain L by which a wheel-speed reading corrects the lag's prediction of v_0"),

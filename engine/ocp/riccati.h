@@ -1,9 +1,9 @@
 #pragma once
 // The Gauss–Newton least-squares problem of condensing.h, solved without condensing: a backward
 // Riccati recursion over the intervals, then a forward rollout from the initial state's step.
-// It is the sparse route to the NMPC's unconstrained step, measured against the dense one
-// (condense, then H = L L' and J0 = L^{-T}) in tests/controller/nmpc_bench.cc; the NMPC does not
-// use it (docs/design.md, section 6, says what a constrained solve on it would still need).
+// It is the sparse route to the NMPC's unconstrained step (NmpcOptions::riccati_step, with the
+// dense QP where a constraint is active; docs/design.md, section 6), measured against the dense
+// route (condense, then H = L L' and J0 = L^{-T}) in tests/controller/nmpc_bench.cc.
 //
 // With the data of a Condensing object (A_i, B_i, c_i, the state rows Rz_i, r0_i and the input
 // rows Ru_i, q0_i) and dz_0 fixed, the problem is
@@ -18,6 +18,13 @@
 // the forward pass (solve(), the feedback) is du_i = K_i dz_i + k_i, dz_{i+1} = A dz_i + B du_i +
 // c_i. Its work is linear in N, where the dense route's is quadratic (condensing) and cubic (the
 // factorization) in N. All storage is fixed-size or allocated in the constructor.
+//
+// Two terms of the NMPC's QP that the least squares do not hold: a regularization lambda added to
+// every input's curvature (Huu += lambda I, the condensed Hessian's Levenberg–Marquardt term on
+// the inputs), and an input gradient that moves with a parameter theta known only in the
+// feedback, hu_i += theta t (the speed reference's change since the preparation). The backward
+// pass carries the offsets' derivative kt_i = d k_i / d theta through the same gains, so the
+// forward pass takes du_i = K_i dz_i + k_i + theta kt_i.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -39,17 +46,24 @@ class RiccatiRecursion {
   using Vu = Eigen::Matrix<double, NU, 1>;
 
   explicit RiccatiRecursion(int intervals)
-      : N_(intervals), K_(intervals, Muz::Zero()), k_(intervals, Vu::Zero()) {}
+      : N_(intervals),
+        K_(intervals, Muz::Zero()),
+        k_(intervals, Vu::Zero()),
+        kt_(intervals, Vu::Zero()) {}
 
   int intervals() const { return N_; }
 
   /// The backward pass over the linearization held by `p` (whose condense() need not have run).
   /// Returns false where an interval's input Hessian Huu is not positive definite, with the
   /// gains from that interval on not set.
-  bool factorize(const Problem& p) {
+  /// `regularization`: lambda, added to every Huu's diagonal; `parameter_gradient`: t, the
+  /// input gradient's derivative in theta (see the file comment), the same for every interval.
+  bool factorize(const Problem& p, double regularization = 0.0,
+                 const Vu& parameter_gradient = Vu::Zero()) {
     factorized_ = false;
     Mzz P = p.Rz(N_).transpose() * p.Rz(N_);
     Vz v = p.Rz(N_).transpose() * p.r0(N_);
+    Vz vt = Vz::Zero();  // d p_i / d theta
     for (int i = N_ - 1; i >= 0; --i) {
       const Mzz& A = p.A(i);
       // Plain fixed-size products: at these sizes they run near the two-lane arithmetic's peak,
@@ -57,18 +71,22 @@ class RiccatiRecursion {
       const Mzz PA = P * A;
       const Eigen::Matrix<double, NZ, NU> PB = P * p.B(i);
       const Vz s = P * p.c(i) + v;
-      const Muu Huu = p.Ru(i).transpose() * p.Ru(i) + p.B(i).transpose() * PB;
+      Muu Huu = p.Ru(i).transpose() * p.Ru(i) + p.B(i).transpose() * PB;
+      Huu.diagonal().array() += regularization;
       const Muz Hux = PB.transpose() * A;
       const Vu hu = p.Ru(i).transpose() * p.q0(i) + p.B(i).transpose() * s;
       Muu Huu_inv;
       if (!inverseOfPositiveDefinite(Huu, Huu_inv)) return false;
       K_[i].noalias() = -Huu_inv * Hux;
       k_[i].noalias() = -Huu_inv * hu;
+      const Vu hut = parameter_gradient + p.B(i).transpose() * vt;
+      kt_[i].noalias() = -Huu_inv * hut;
       P.noalias() = A.transpose() * PA;
       P.noalias() += p.Rz(i).transpose() * p.Rz(i);
       P.noalias() += Hux.transpose() * K_[i];
       P = 0.5 * (P + P.transpose()).eval();  // keep the cost-to-go symmetric under rounding
       v = p.Rz(i).transpose() * p.r0(i) + p.A(i).transpose() * s + Hux.transpose() * k_[i];
+      vt = p.A(i).transpose() * vt + Hux.transpose() * kt_[i];
     }
     P0_ = P;
     p0_ = v;
@@ -76,15 +94,20 @@ class RiccatiRecursion {
     return true;
   }
 
-  /// The forward pass from the initial state's step dz0: writes du_i (i = 0..N-1) to
-  /// du.segment<NU>(NU i). Needs a successful factorize() on the same linearization.
+  /// The forward pass from the initial state's step dz0 at parameter theta: writes du_i
+  /// (i = 0..N-1) to du.segment<NU>(NU i) and, with `dz`, the states' steps dz_0..dz_N to dz
+  /// (N + 1 entries). Needs a successful factorize() on the same linearization.
   template <class Out>
-  void solve(const Problem& p, const Vz& dz0, Out&& du) const {
-    Vz dz = dz0;
+  void solve(const Problem& p, const Vz& dz0, Out&& du, double theta = 0.0,
+             std::vector<Vz>* dz = nullptr) const {
+    Vz d = dz0;
+    if (dz != nullptr) (*dz)[0] = d;
     for (int i = 0; i < N_; ++i) {
-      const Vu u = K_[i] * dz + k_[i];
+      Vu u = K_[i] * d + k_[i];
+      u += theta * kt_[i];
       du.template segment<NU>(NU * i) = u;
-      dz = p.A(i) * dz + p.B(i) * u + p.c(i);
+      d = p.A(i) * d + p.B(i) * u + p.c(i);
+      if (dz != nullptr) (*dz)[i + 1] = d;
     }
   }
 
@@ -119,6 +142,7 @@ class RiccatiRecursion {
   int N_;
   std::vector<Muz> K_;
   std::vector<Vu> k_;
+  std::vector<Vu> kt_;
   Mzz P0_ = Mzz::Zero();
   Vz p0_ = Vz::Zero();
   bool factorized_ = false;

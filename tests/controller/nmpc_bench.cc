@@ -124,10 +124,10 @@ void BM_QpFactorize31(benchmark::State& st) {
 }
 BENCHMARK(BM_QpFactorize31);
 
-// The two routes to the unconstrained step, on the same linearization: the dense one the NMPC
-// takes in its preparation (condense with the initial state fixed, then the inputs' H = L L' and
+// The two routes to the unconstrained step, on the same linearization: the dense one, the NMPC's
+// preparation by default (condense with the initial state fixed, then the inputs' H = L L' and
 // J0 = L^{-T} of the dual active-set QP), and the backward Riccati recursion
-// (engine/ocp/riccati.h), whose forward rollout is the feedback's share.
+// (engine/ocp/riccati.h; NmpcOptions::riccati_step), whose forward rollout is the feedback's.
 void BM_DenseCondenseAndFactorize15(benchmark::State& st) {
   Cond15 cond(15);
   linearizeTurn(cond);

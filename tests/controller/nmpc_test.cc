@@ -197,6 +197,69 @@ TEST(Nmpc, ThePlanIsTheSameWhetherItsStatesAreReadBeforeTheNextPreparationOrNot)
   EXPECT_GT(active, 0);           // and some QPs had more than the slack active
 }
 
+// NmpcOptions::riccati_step: where the QP's solution has no constraint active but the slack's
+// bound, the Riccati recursion's step is that solution; where one is, the dense QP takes over in
+// the same feedback and in the preparations after it. From a far start (bounds active for the
+// first samples) with a Levenberg–Marquardt term and a speed reference that moves between the
+// preparation and the feedback, both routes must give the dense QP's commands and plans to
+// rounding, and neither may allocate.
+TEST(Nmpc, TheRiccatiStepGivesTheDenseQpsPlansAndFallsBackWhereAConstraintIsActive) {
+  const KinematicModel model;
+  NmpcOptions o;
+  o.levenberg_marquardt = 1e-3;
+  NmpcOptions r = o;
+  r.riccati_step = true;
+  Nmpc dense(model, o), riccati(model, r);
+  const Nmpc::Integrator F(model, 0.2, 1);
+  AugVec z = augment(StateVec(0, 3.0, 0.8, 0), ParamVec(0.9, 0.8));
+  for (Nmpc* n : {&dense, &riccati}) {
+    n->initialize(z, 1.5);
+    straightReferences(*n, 0);
+    n->prepare(false);
+  }
+  int riccati_steps = 0, dense_with_active = 0;
+  long allocations = 0;
+  for (int k = 0; k < 80; ++k) {
+    const double u1_hat = 1.5 + 0.1 * std::sin(0.7 * k);
+    const Command a = dense.feedback(z, u1_hat);
+    Command b;
+    {
+      test::AllocationCounter counter;
+      b = riccati.feedback(z, u1_hat);
+      allocations += counter.stop();
+    }
+    ASSERT_EQ(dense.stats().qp_status, ocp::QpStatus::kOptimal) << k;
+    ASSERT_EQ(riccati.stats().qp_status, ocp::QpStatus::kOptimal) << k;
+    EXPECT_NEAR(a.u1_mps, b.u1_mps, 1e-9) << k;
+    EXPECT_NEAR(a.u2_radps, b.u2_radps, 1e-9) << k;
+    EXPECT_NEAR(dense.stats().plan_max_abs_delta_rad, riccati.stats().plan_max_abs_delta_rad, 1e-9)
+        << k;
+    for (int i = 0; i < dense.horizon(); ++i) {
+      EXPECT_LT((dense.controls()[i] - riccati.controls()[i]).cwiseAbs().maxCoeff(), 1e-9) << k;
+    }
+    if (riccati.stats().riccati_step) {
+      ++riccati_steps;
+      EXPECT_EQ(riccati.stats().qp_iterations, 0) << k;
+      EXPECT_EQ(dense.stats().active_constraints, 1) << k << ": the QP had a constraint active";
+    } else {
+      dense_with_active += riccati.stats().active_constraints > 1;
+    }
+    z = F.integrate(z, ControlVec(a.u1_mps, a.u2_radps));
+    straightReferences(dense, 0.2 * (k + 1));
+    straightReferences(riccati, 0.2 * (k + 1));
+    dense.prepare(true);
+    test::AllocationCounter counter;
+    riccati.prepare(true);
+    allocations += counter.stop();
+  }
+  for (int i = 0; i <= dense.horizon(); ++i) {
+    EXPECT_LT((dense.states()[i] - riccati.states()[i]).cwiseAbs().maxCoeff(), 1e-9) << i;
+  }
+  EXPECT_GT(riccati_steps, 40);     // the Riccati step in steady tracking
+  EXPECT_GT(dense_with_active, 0);  // and the dense QP while bounds were active
+  EXPECT_EQ(allocations, 0);
+}
+
 TEST(Nmpc, FailedSampleAppliesTheShiftedPlanAndRepeatedFailuresStopSafely) {
   const KinematicModel model;
   NmpcOptions o;

@@ -5,6 +5,8 @@
 #include <Eigen/Cholesky>
 
 #include "engine/random.h"
+
+#include <vector>
 #include "tests/support/counting_allocator.h"
 
 namespace ft {
@@ -81,6 +83,40 @@ TEST(RiccatiRecursion, GivesTheStepAndCostToGoOfTheDenseCondensedProblem) {
                 1e-11 * (1.0 + p0_dense.cwiseAbs().maxCoeff()))
           << "N = " << N;
     }
+}
+
+// The NMPC's two extra terms: Huu's regularization is the condensed Hessian's diagonal term on
+// the inputs, and the parametric input gradient theta t is the condensed gradient's term theta
+// (t, t, ..., t); the rollout's states are dz_{i+1} = A_i dz_i + B_i du_i + c_i.
+TEST(RiccatiRecursion, TheRegularizationAndTheParametricGradientAreTheDenseProblemsTerms) {
+  RandomStream rng(10, "riccati");
+  const int N = 15, nu = NU * N;
+  Cond c(N);
+  fillRandom(c, rng, true);
+  c.condense();
+  const double lambda = 0.3, theta = 0.7;
+  const Eigen::Vector2d t(rng.uniform(-1, 1), rng.uniform(-1, 1));
+  Eigen::Matrix<double, NZ, 1> dz0;
+  for (int l = 0; l < NZ; ++l) dz0(l) = rng.uniform(-1, 1);
+  Eigen::MatrixXd Huu = c.H().bottomRightCorner(nu, nu);
+  Huu.diagonal().array() += lambda;
+  Eigen::VectorXd gu = c.g().tail(nu) + c.H().bottomLeftCorner(nu, NZ) * dz0;
+  for (int i = 0; i < N; ++i) gu.segment<NU>(NU * i) += theta * t;
+  const Eigen::VectorXd du_dense = -Huu.llt().solve(gu);
+
+  Riccati ric(N);
+  ASSERT_TRUE(ric.factorize(c, lambda, t));
+  Eigen::VectorXd du(nu);
+  std::vector<Eigen::Matrix<double, NZ, 1>> dz(N + 1);
+  ric.solve(c, dz0, du, theta, &dz);
+  EXPECT_LT((du - du_dense).cwiseAbs().maxCoeff(), 1e-11 * (1.0 + du_dense.cwiseAbs().maxCoeff()));
+  EXPECT_EQ(dz[0], dz0);
+  for (int i = 0; i < N; ++i) {
+    const Eigen::Matrix<double, NZ, 1> next =
+        c.A(i) * dz[i] + c.B(i) * du.segment<NU>(NU * i) + c.c(i);
+    EXPECT_LT((dz[i + 1] - next).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + next.cwiseAbs().maxCoeff()))
+        << "node " << i + 1;
+  }
 }
 
 TEST(RiccatiRecursion, AnInputHessianThatIsNotPositiveDefiniteFailsTheFactorization) {
