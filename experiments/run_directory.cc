@@ -172,6 +172,8 @@ const std::vector<SampleColumn>& sampleColumns() {
     FT_COL("est_chi2", "", "weighted residual sum of squares of the estimator's window", F::kReal, s.estimator.chi2),
     FT_LOOP_COL("along_track_true_m", "m", "true time-based error along the reference's tangent (+ ahead)", F::kReal, d.along_track_true_m),
     FT_LOOP_COL("lateral_true_m", "m", "true time-based error along the reference's left normal (+ left)", F::kReal, d.lateral_true_m),
+    FT_LOOP_COL("true_roll_rad", "rad", "true chassis roll, + left side up (0 on the kinematic plant)", F::kReal, s.truth.roll_rad),
+    FT_LOOP_COL("true_pitch_rad", "rad", "true chassis pitch, + nose up (0 on the kinematic plant)", F::kReal, s.truth.pitch_rad),
   };
   return columns;
 }

@@ -33,6 +33,7 @@ ft_add_test(closed_loop_bullet_test SOURCES closed_loop_bullet_test.cc LIBS ft_e
 ft_add_test(closed_loop_fieldtrack_test SOURCES closed_loop_fieldtrack_test.cc LIBS ft_experiments
             LABELS accuracy)
 ft_add_test(loop_allocation_test SOURCES loop_allocation_test.cc LIBS ft_experiments)
+ft_add_test(samples_csv_test SOURCES samples_csv_test.cc LIBS ft_experiments)
 
 # Run-time plug-ins (experiments/plugin.h): one that loads, one built against another version, one
 # that is no plug-in.
