@@ -16,6 +16,15 @@ constexpr double kHeldParamNoiseScale = 1e-6;
 // Relative rounding level of a window cost (a sum of some 80 squares).
 constexpr double kCostRounding = 64.0 * std::numeric_limits<double>::epsilon();
 
+// The window's QP has a bound active only while p or the pose is held (standing, an outage) or p
+// reaches its bounds: with defer_inverse most samples form no J0.
+ocp::QpOptions qpOptions(const MheOptions& options) {
+  ocp::QpOptions o;
+  o.max_iterations = options.max_qp_iterations;
+  o.defer_inverse = options.defer_inverse;
+  return o;
+}
+
 }  // namespace
 
 Mhe::Mhe(const KinematicModel& model, const MheOptions& options, bool fixed_params)
@@ -25,9 +34,8 @@ Mhe::Mhe(const KinematicModel& model, const MheOptions& options, bool fixed_para
       N_(options.horizon),
       integrator_(model_, options.sample_period_s, options.integrator_steps),
       cond_(options.horizon),
-      qp_solver_(kNz + kNu * options.horizon, 0, ocp::QpOptions{options.max_qp_iterations}),
-      qp_solver_gps_lost_(kNz + kNu * options.horizon, 0,
-                          ocp::QpOptions{options.max_qp_iterations}),
+      qp_solver_(kNz + kNu * options.horizon, 0, qpOptions(options)),
+      qp_solver_gps_lost_(kNz + kNu * options.horizon, 0, qpOptions(options)),
       z_(options.horizon + 1, AugVec::Zero()),
       u_(options.horizon, ControlVec::Zero()),
       ys_(options.horizon + 1, Vec3::Zero()),
@@ -163,6 +171,7 @@ void Mhe::factorizeWithoutFix(int n) {
     for (int c = 0; c < jrow_.size(); ++c) H_fb_.col(c) -= jrow_(c) * jrow_;
   }
   gps_lost_status_ = qp_solver_gps_lost_.factorize(H_fb_);
+  if (hold_params_ || hold_pose_) qp_solver_gps_lost_.formInverse();
   gps_lost_factorized_ = true;
 }
 
@@ -221,6 +230,8 @@ void Mhe::assemble() {
   const bool outage = gps_fixes_ < options_.min_gps_fraction * (n_ + 1);
   setBounds(fixed_params_ || standing_ || outage, outage);
   prepared_ = qp_solver_.factorize(H_) == ocp::QpStatus::kOptimal;
+  // Held variables are equality bounds, which the solve adds first: it needs J0.
+  if (prepared_ && (hold_params_ || hold_pose_)) qp_solver_.formInverse();
   if (!prepared_) stats_.qp_status = qp_solver_.stats().status;
   gps_lost_factorized_ = false;  // a new H_
 }

@@ -94,6 +94,9 @@ struct MheOptions {
   /// one or two fixes left at the window's start would otherwise set the heading (a GPS dropout).
   double min_gps_fraction = 0.5;
   int max_qp_iterations = 50;  ///< QP iteration cap [-]
+  /// The QP's J0 = L^{-T} formed only where a solve adds a constraint (ocp::QpOptions::
+  /// defer_inverse): a shorter preparation for a longer estimation phase.
+  bool defer_inverse = false;
   StartupOptions startup;      ///< used by MheEstimator, not by the solver
 };
 

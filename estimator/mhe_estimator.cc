@@ -121,6 +121,7 @@ MheOptions mheOptionsFrom(const ScenarioReader& sc) {
   o.levenberg_marquardt_params = sc.getDouble("mhe.param_damping");
   o.mu_heuristic_factor = sc.getDouble("mhe.mu_heuristic_factor");
   o.max_qp_iterations = static_cast<int>(sc.getInt("mhe.max_qp_iterations"));
+  o.defer_inverse = sc.getBool("mhe.defer_inverse");
   for (const char* key : {"sensors.gps.sigma_m", "sensors.steer_angle.sigma_rad",
                           "sensors.wheel_speed.sigma_mps", "sensors.steer_rate.sigma_radps"}) {
     if (!(sc.getDouble(key) > 0.0)) {
@@ -155,6 +156,7 @@ EstimatorComponent mheComponent() {
     real("mhe.param_damping", "", 1e5, closed(0, 1e9), "Levenberg-Marquardt damping on the MHE's κ, μ steps, a random walk of 1/sqrt(damping) per sample; 1e5 holds μ still against the Bullet tractor's bumps, the kinematic preset's 100 suits the exact model"),
     real("mhe.mu_heuristic_factor", "", 10.0, closed(1, 1000), "factor on μ's arrival weight when fewer than two steering readings exceed 10 deg (Sec. 6)"),
     integer("mhe.max_qp_iterations", 50, closed(1, 10000), "iteration limit of the MHE's QP solver in one sample"),
+    flag("mhe.defer_inverse", false, "the QP's preparation factorizes H without inverting its factor, the estimation takes the unconstrained minimum by triangular solves and inverts only where a bound is to be added: a shorter preparation for a longer estimation; false = the inverse in every preparation"),
   };
   // clang-format on
   for (KeySpec& k : terrainCompensationKeys()) c.keys.push_back(std::move(k));

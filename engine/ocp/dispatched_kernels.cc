@@ -299,6 +299,39 @@ bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double toler
                                        j0_squared_norm);
 }
 
+bool cholesky(const double* H, std::ptrdiff_t ldh, int n, double tolerance, double* L,
+              std::ptrdiff_t ld, double* inv_diag, bool avx2) {
+#if FT_AVX2_KERNELS
+  if (avx2 && avx2Available()) return avx2::cholesky(H, ldh, n, tolerance, L, ld, inv_diag);
+#endif
+  (void)avx2;
+  return baseline::cholesky(H, ldh, n, tolerance, L, ld, inv_diag);
+}
+
+void inverseOfCholesky(const double* L, std::ptrdiff_t ld, int n, double* J0, std::ptrdiff_t ldj,
+                       double* J0t, std::ptrdiff_t ldt, double* j0_squared_norm, bool avx2) {
+#if FT_AVX2_KERNELS
+  if (avx2 && avx2Available()) {
+    avx2::inverseOfCholesky(L, ld, n, J0, ldj, J0t, ldt, j0_squared_norm);
+    return;
+  }
+#endif
+  (void)avx2;
+  baseline::inverseOfCholesky(L, ld, n, J0, ldj, J0t, ldt, j0_squared_norm);
+}
+
+void choleskySolve(const double* L, std::ptrdiff_t ld, int n, const double* inv_diag,
+                   const double* g, double* y, double* x, bool avx2) {
+#if FT_AVX2_KERNELS
+  if (avx2 && avx2Available()) {
+    avx2::choleskySolve(L, ld, n, inv_diag, g, y, x);
+    return;
+  }
+#endif
+  (void)avx2;
+  baseline::choleskySolve(L, ld, n, inv_diag, g, y, x);
+}
+
 void gatherStaircaseNormal(const double* Jt, std::ptrdiff_t ld, int rows, int rows_per_node, int nz,
                            int nu, int first_column, int nw, double* H, std::ptrdiff_t ldh,
                            bool avx2) {

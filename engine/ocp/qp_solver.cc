@@ -129,6 +129,7 @@ DenseQpSolver::DenseQpSolver(int max_n, int max_m, QpOptions opts)
       u_(Eigen::VectorXd::Zero(max_n_)),
       normal_(Eigen::VectorXd::Zero(max_n_)),
       work_(Eigen::VectorXd::Zero(max_n_)),
+      l_inv_diag_(Eigen::VectorXd::Zero(max_n_)),
       rot_c_(Eigen::VectorXd::Zero(max_n_)),
       rot_s_(Eigen::VectorXd::Zero(max_n_)),
       ax_(Eigen::VectorXd::Zero(max_m_)),
@@ -154,15 +155,34 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   if (n_ != n) return stats_.status = QpStatus::kInvalidDimensions;
   if (!allFinite(H)) return stats_.status = QpStatus::kNonFinite;
 
-  // H = L L' (left-looking Cholesky), J0 = L^{-T} and ||J0||_F^2 (dispatched_kernels.h).
-  double j0_squared_norm = 0.0;
-  const bool ok = kernels::choleskyAndInverse(
-      H.data(), H.outerStride(), n, opts_.positive_definite_tolerance, L_.data(), L_.rows(),
-      J0_.data(), J0_.rows(), J0t_.data(), J0t_.rows(), &j0_squared_norm, opts_.avx2_kernels);
-  if (!ok) return stats_.status = QpStatus::kNotConvex;
-  j0_frobenius_ = std::sqrt(j0_squared_norm);
+  // H = L L' (left-looking Cholesky), J0 = L^{-T} and ||J0||_F^2 (dispatched_kernels.h); with
+  // defer_inverse L alone, J0 when a solve needs it.
+  inverse_formed_ = false;
+  if (opts_.defer_inverse && !added_last_) {
+    if (!kernels::cholesky(H.data(), H.outerStride(), n, opts_.positive_definite_tolerance,
+                           L_.data(), L_.rows(), l_inv_diag_.data(), opts_.avx2_kernels)) {
+      return stats_.status = QpStatus::kNotConvex;
+    }
+  } else {
+    double j0_squared_norm = 0.0;
+    const bool ok = kernels::choleskyAndInverse(
+        H.data(), H.outerStride(), n, opts_.positive_definite_tolerance, L_.data(), L_.rows(),
+        J0_.data(), J0_.rows(), J0t_.data(), J0t_.rows(), &j0_squared_norm, opts_.avx2_kernels);
+    if (!ok) return stats_.status = QpStatus::kNotConvex;
+    j0_frobenius_ = std::sqrt(j0_squared_norm);
+    inverse_formed_ = true;
+  }
   factorized_ = true;
   return stats_.status = QpStatus::kOptimal;
+}
+
+void DenseQpSolver::formInverse() {
+  if (inverse_formed_ || !factorized_) return;
+  double j0_squared_norm = 0.0;
+  kernels::inverseOfCholesky(L_.data(), L_.rows(), n_, J0_.data(), J0_.rows(), J0t_.data(),
+                             J0t_.rows(), &j0_squared_norm, opts_.avx2_kernels);
+  j0_frobenius_ = std::sqrt(j0_squared_norm);
+  inverse_formed_ = true;
 }
 
 QpStatus DenseQpSolver::fail(QpStatus status) {
@@ -177,6 +197,7 @@ QpStatus DenseQpSolver::fail(QpStatus status) {
 
 QpStatus DenseQpSolver::finish(QpStatus status) {
   const int n = n_;
+  added_last_ = stats_.iterations > 0;
   y_bounds_.head(n).setZero();
   y_general_.head(m_).setZero();
   for (int j = 0; j < q_; ++j) {
@@ -508,14 +529,35 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   // about sqrt(cond(H)) times smaller than that of a product with an explicit H^{-1}. A NaN or
   // Inf in g reaches x0, one in A reaches A x0 (x0 finite): checking those n + m numbers checks
   // the n + m n inputs.
-  lowerTimes(n, g.data(), work_.data());
-  work_.head(n) = -work_.head(n);
-  upperTimes(n, work_.data(), x_.data());
+  // Without J0 (defer_inverse) x0 is -L^{-T} (L^{-1} g) by two triangular solves; if it violates
+  // nothing it is the solution, else J0 is formed and the solve starts over as without the option.
+  const bool unconstrained_first = !inverse_formed_;
+  if (unconstrained_first) {
+    kernels::choleskySolve(L_.data(), L_.rows(), n, l_inv_diag_.data(), g.data(), work_.data(),
+                           x_.data(), opts_.avx2_kernels);
+    x_.head(n) = -x_.head(n);
+  } else {
+    lowerTimes(n, g.data(), work_.data());
+    work_.head(n) = -work_.head(n);
+    upperTimes(n, work_.data(), x_.data());
+  }
   auto x = x_.head(n);
   multiplyA(A);
   ax_current_ = true;
   if (!x.allFinite() || !ax_.head(m).allFinite()) return fail(QpStatus::kNonFinite);
   if (empty_range) return fail(QpStatus::kInfeasible);
+  if (unconstrained_first) {
+    bool equality = false;
+    for (int c = 0; c < n + m && !equality; ++c) equality = kind_[c] == kEquality;
+    int side = 0;
+    if (!equality && mostViolated(A, &side) < 0) return finish(QpStatus::kOptimal);
+    formInverse();
+    lowerTimes(n, g.data(), work_.data());
+    work_.head(n) = -work_.head(n);
+    upperTimes(n, work_.data(), x_.data());
+    multiplyA(A);
+    if (!x.allFinite() || !ax_.head(m).allFinite()) return fail(QpStatus::kNonFinite);
+  }
 
   // Equalities first: while only equalities are active no dual step can drop anything.
   for (int c = 0; c < n + m; ++c) {

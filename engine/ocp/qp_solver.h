@@ -89,6 +89,15 @@ struct QpOptions {
   /// where the CPU has AVX2 (x86-64 builds); they give the same bits as the baseline kernels,
   /// which `false` forces.
   bool avx2_kernels = true;
+  /// factorize() computes L alone, and solve() takes the unconstrained minimum by two triangular
+  /// solves with it; J0 = L^{-T} is formed only in a solve that has a constraint to add (an
+  /// equality, or a bound or row the unconstrained minimum violates), which then starts over from
+  /// J0 and gives the bits it gives without this option. While the solves keep adding
+  /// constraints (they tend to stay active from one QP to the next), factorize() forms J0 as
+  /// without the option, and the next solve that adds none defers it again. For a caller whose
+  /// QPs mostly have no active constraint (the MHE's): it saves the inverse's n^3 / 6
+  /// multiply-adds in the preparation, and the first solve of a run of constrained ones pays them.
+  bool defer_inverse = false;
 };
 
 /// Statistics of the last factorize() or solve().
@@ -115,9 +124,9 @@ class DenseQpSolver {
   DenseQpSolver(int max_n, int max_m, QpOptions opts = {});
 
   /// Preparation phase: H = L L' (Cholesky, reads the lower triangle of H only) and J0 = L^{-T},
-  /// the starting point of the J update. Returns kNotConvex when H is not positive definite,
-  /// kNonFinite on NaN / Inf anywhere in H, kInvalidDimensions if H is not square or n > max_n,
-  /// else kOptimal. Allocation-free.
+  /// the starting point of the J update (with defer_inverse, L alone). Returns kNotConvex when
+  /// H is not positive definite, kNonFinite on NaN / Inf anywhere in H, kInvalidDimensions if H
+  /// is not square or n > max_n, else kOptimal. Allocation-free.
   QpStatus factorize(const Eigen::Ref<const Eigen::MatrixXd>& H);
 
   /// Feedback phase: solves the QP of the file comment with the H of the last factorize().
@@ -136,6 +145,11 @@ class DenseQpSolver {
                  const Eigen::Ref<const Eigen::MatrixXd>& A,
                  const Eigen::Ref<const Eigen::VectorXd>& lbA,
                  const Eigen::Ref<const Eigen::VectorXd>& ubA, const QpRowData* rows = nullptr);
+
+  /// With defer_inverse: forms J0 now, in the preparation, for a caller that knows its next
+  /// solve will have a constraint to add (its bounds hold variables fixed); nothing if this
+  /// factorization has it already, or there is none. Allocation-free.
+  void formInverse();
 
   /// The row data of A for solve(). Allocates; call it once, outside the real-time phases.
   static QpRowData analyzeRows(const Eigen::Ref<const Eigen::MatrixXd>& A);
@@ -200,6 +214,8 @@ class DenseQpSolver {
   int m_ = 0;  // rows of the current solve
   int q_ = 0;  // active constraints
   bool factorized_ = false;
+  bool inverse_formed_ = false;  // J0, J0t and j0_frobenius_ belong to the factorized H
+  bool added_last_ = false;      // the last solve added a constraint (defer_inverse's memory)
   bool ax_current_ = false;    // ax_ holds A x for the current x
   double j0_frobenius_ = 0.0;  // ||J0||_F = ||J||_F, the scale of the dependence test
 
@@ -219,6 +235,7 @@ class DenseQpSolver {
   Eigen::VectorXd u_;       // multipliers of the active constraints, in active order
   Eigen::VectorXd normal_;  // sign * a_c of the row being added, contiguous
   Eigen::VectorXd work_;    // solve(): J0' g, then reprojection coefficients
+  Eigen::VectorXd l_inv_diag_;  // 1 / L(k, k), with defer_inverse
   Eigen::VectorXd rot_c_;   // cosines and sines of a drop's Givens rotations
   Eigen::VectorXd rot_s_;
   Eigen::VectorXd ax_;               // A x

@@ -55,8 +55,14 @@ void timedLoop(benchmark::State& state, Call&& call) {
   state.counters["call_median_ns"] = median(std::move(samples));
 }
 
-void solveLoop(benchmark::State& state, const testing::QpProblem& p) {
-  DenseQpSolver solver(p.n(), p.m());
+QpOptions options(bool defer_inverse) {
+  QpOptions o;
+  o.defer_inverse = defer_inverse;
+  return o;
+}
+
+void solveLoop(benchmark::State& state, const testing::QpProblem& p, bool defer_inverse = false) {
+  DenseQpSolver solver(p.n(), p.m(), options(defer_inverse));
   if (solver.factorize(p.H) != QpStatus::kOptimal) std::abort();
   timedLoop(state, [&] {
     const QpStatus status = solver.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA);
@@ -68,8 +74,9 @@ void solveLoop(benchmark::State& state, const testing::QpProblem& p) {
   state.counters["active"] = solver.stats().active_constraints;
 }
 
-void factorizeLoop(benchmark::State& state, const testing::QpProblem& p) {
-  DenseQpSolver solver(p.n(), p.m());
+void factorizeLoop(benchmark::State& state, const testing::QpProblem& p,
+                   bool defer_inverse = false) {
+  DenseQpSolver solver(p.n(), p.m(), options(defer_inverse));
   timedLoop(state, [&] {
     const QpStatus status = solver.factorize(p.H);
     benchmark::DoNotOptimize(status);
@@ -84,11 +91,18 @@ void BM_MheSolve(benchmark::State& state) {
 }
 void BM_NmpcFactorize(benchmark::State& state) { factorizeLoop(state, nmpcProblem(0)); }
 void BM_MheFactorize(benchmark::State& state) { factorizeLoop(state, mheProblem(0)); }
+// defer_inverse: the Cholesky factor alone, and the unconstrained solve by triangular solves.
+void BM_MheFactorizeDeferred(benchmark::State& state) {
+  factorizeLoop(state, mheProblem(0), true);
+}
+void BM_MheSolveDeferred(benchmark::State& state) { solveLoop(state, mheProblem(0), true); }
 
 BENCHMARK(BM_NmpcSolve)->ArgName("active")->Arg(0)->Arg(2)->Arg(4)->Arg(8);
 BENCHMARK(BM_MheSolve)->ArgName("active")->Arg(0)->Arg(4)->Arg(8);
 BENCHMARK(BM_NmpcFactorize);
 BENCHMARK(BM_MheFactorize);
+BENCHMARK(BM_MheFactorizeDeferred);
+BENCHMARK(BM_MheSolveDeferred);
 
 }  // namespace
 }  // namespace ft::ocp

@@ -268,6 +268,53 @@ TEST_P(RandomKktProblems, SolutionsMeetScaledKktTolerances) {
               kktMessage(worst).c_str(), max_iterations);
 }
 
+TEST_P(RandomKktProblems, DeferringTheInverseGivesTheSameSolutions) {
+  // defer_inverse: where the solve adds a constraint it starts over from J0 and must give the
+  // bits of the solver without the option; where none is added its unconstrained minimum by two
+  // triangular solves must meet the same KKT tolerances.
+  QpOptions deferred_options = randomSetOptions();
+  deferred_options.defer_inverse = true;
+  DenseQpSolver eager(kMaxN, kMaxM, randomSetOptions());
+  int constrained = 0, unconstrained = 0;
+  for (int i = 0; i < kProblemsPerFamily; ++i) {
+    const QpProblem p = problem(i);
+    DenseQpSolver deferred(kMaxN, kMaxM, deferred_options);  // no earlier solve to remember
+    const QpStatus a = solveProblem(eager, p), b = solveProblem(deferred, p);
+    ASSERT_EQ(a, b) << "problem " << i << ": " << p.describe();
+    ASSERT_EQ(a, QpStatus::kOptimal) << "problem " << i << ": " << p.describe();
+    // Where the unconstrained minimum lies on a constraint (weakly active), rounding decides
+    // whether it counts as violated, so the two minima may be judged apart; the solver that adds
+    // a constraint starts from J0's minimum, the other's solution must meet the tolerances.
+    if (deferred.stats().iterations > 0) {
+      ++constrained;
+      ASSERT_EQ(deferred.stats().iterations, eager.stats().iterations) << "problem " << i;
+      ASSERT_EQ(deferred.x(), eager.x()) << "problem " << i << ": " << p.describe();
+      ASSERT_EQ(deferred.y_bounds(), eager.y_bounds()) << "problem " << i;
+      ASSERT_EQ(deferred.y_general(), eager.y_general()) << "problem " << i;
+      ASSERT_EQ(deferred.stats().active_constraints, eager.stats().active_constraints);
+    } else {
+      ++unconstrained;
+      const KktResiduals k = residualsOf(deferred, p);
+      EXPECT_LT(k.max(), kKktTol) << "problem " << i << ": " << p.describe() << kktMessage(k);
+      EXPECT_LT(relativeObjectiveError(p, deferred.x(), eager.x()), kObjectiveTol)
+          << "problem " << i << ": " << p.describe();
+      EXPECT_EQ(deferred.stats().active_constraints, 0);
+      if (eager.stats().iterations > 0) {
+        EXPECT_TRUE(GetParam() == QpFamily::kWeaklyActive || GetParam() == QpFamily::kMixed)
+            << "problem " << i << ": only a weakly active constraint may be judged apart";
+      }
+    }
+  }
+  std::printf("[ deferred ] %s: %d solves added constraints, %d did not\n",
+              testing::qpFamilyName(GetParam()), constrained, unconstrained);
+  if (GetParam() == QpFamily::kInactive) {
+    EXPECT_EQ(constrained, 0);
+  }
+  if (GetParam() == QpFamily::kGeneric) {
+    EXPECT_GT(constrained, kProblemsPerFamily / 2);
+  }
+}
+
 TEST_P(RandomKktProblems, SolutionsEqualTheConstructedKktPoint) {
   DenseQpSolver solver(kMaxN, kMaxM, randomSetOptions());
   double worst_x = 0.0;
@@ -415,6 +462,97 @@ TEST(DenseQpKernels, TheFactorizationGivesJ0AndItsSquaredNormAlikeOnBothPaths) {
     EXPECT_EQ(J0t[1], J0t[0]) << "n = " << n;
     EXPECT_EQ(sq[1], sq[0]) << "n = " << n;
   }
+}
+
+TEST(DenseQpKernels, TheFactorizationInTwoHalvesGivesTheCombinedOnesBits) {
+  // cholesky() then inverseOfCholesky(): the L, J0, J0t and squared norm of choleskyAndInverse
+  // bit for bit, with 1 / L(k, k) alongside, on both paths; a matrix that is not positive
+  // definite is refused by both.
+  for (int n = 1; n <= 40; ++n) {
+    RandomStream rng(kSeed, "qp/halves/" + std::to_string(n));
+    const Eigen::MatrixXd H = randomSpd(rng, n);
+    Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n), J0 = L, J0t = L;
+    double sq = -1.0;
+    ASSERT_TRUE(kernels::choleskyAndInverse(H.data(), n, n, 1e-14, L.data(), n, J0.data(), n,
+                                            J0t.data(), n, &sq, false));
+    for (const bool avx2 : {false, true}) {
+      if (avx2 && !kernels::avx2Available()) continue;
+      Eigen::MatrixXd L2 = Eigen::MatrixXd::Zero(n, n), J02 = L2, J0t2 = L2;
+      Eigen::VectorXd inv(n);
+      double sq2 = -1.0;
+      ASSERT_TRUE(kernels::cholesky(H.data(), n, n, 1e-14, L2.data(), n, inv.data(), avx2));
+      EXPECT_EQ(L2, L) << "n = " << n << (avx2 ? ", AVX2" : "");
+      for (int k = 0; k < n; ++k) EXPECT_EQ(inv(k), 1.0 / L(k, k)) << "n = " << n;
+      kernels::inverseOfCholesky(L2.data(), n, n, J02.data(), n, J0t2.data(), n, &sq2, avx2);
+      EXPECT_EQ(J02, J0) << "n = " << n << (avx2 ? ", AVX2" : "");
+      EXPECT_EQ(J0t2, J0t) << "n = " << n << (avx2 ? ", AVX2" : "");
+      EXPECT_EQ(sq2, sq) << "n = " << n << (avx2 ? ", AVX2" : "");
+    }
+    if (n < 2) continue;
+    Eigen::MatrixXd indefinite = H;
+    indefinite(n - 1, n - 1) = -1.0;
+    Eigen::VectorXd inv(n);
+    EXPECT_FALSE(kernels::cholesky(indefinite.data(), n, n, 1e-14, L.data(), n, inv.data()));
+  }
+}
+
+TEST(DenseQpKernels, TheCholeskySolveSolvesAndIsAlikeOnBothPaths) {
+  // x = H^{-1} g from cholesky()'s L: the residual H x - g at rounding level relative to
+  // cond(H) <= 1e4, every size, the two paths bit for bit.
+  for (int n = 1; n <= 40; ++n) {
+    RandomStream rng(kSeed, "qp/cholesky_solve/" + std::to_string(n));
+    const Eigen::MatrixXd H = randomSpd(rng, n);
+    Eigen::VectorXd g(n);
+    for (int i = 0; i < n; ++i) g(i) = rng.uniform(-1.0, 1.0);
+    Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd inv(n), y(n), x[2] = {Eigen::VectorXd::Constant(n, kNaN),
+                                          Eigen::VectorXd::Constant(n, kNaN)};
+    ASSERT_TRUE(kernels::cholesky(H.data(), n, n, 1e-14, L.data(), n, inv.data()));
+    for (int path = 0; path < 2; ++path) {
+      kernels::choleskySolve(L.data(), n, n, inv.data(), g.data(), y.data(), x[path].data(),
+                             path == 1);
+    }
+    const Eigen::VectorXd expected = H.llt().solve(g);
+    EXPECT_LT((H * x[0] - g).norm(), 1e-12 * H.norm() * x[0].norm()) << "n = " << n;
+    EXPECT_LT((x[0] - expected).norm(), 1e-10 * expected.norm()) << "n = " << n;
+    if (kernels::avx2Available()) {
+      EXPECT_EQ(x[1], x[0]) << "n = " << n;
+    }
+  }
+}
+
+TEST(DenseQpSolver, ADeferredInverseIsFormedWhereTheSolvesNeedIt) {
+  // After a solve that added constraints the next factorization forms J0 as the solver without
+  // the option does, so an unconstrained solve then has that solver's bits; so it has after
+  // formInverse(); the inverse is deferred again after a solve that added none.
+  RandomStream rng(kSeed, "qp/deferred/sequence");
+  const QpProblem constrained = testing::makeMheLikeProblem(rng, 4);
+  const QpProblem free = testing::makeMheLikeProblem(rng, 0);
+  QpOptions o;
+  o.defer_inverse = true;
+  DenseQpSolver eager(36, 0), deferred(36, 0, o);
+  ASSERT_EQ(solveProblem(eager, free), QpStatus::kOptimal);
+  const Eigen::VectorXd x_eager = eager.x();
+  ASSERT_EQ(eager.stats().iterations, 0);
+
+  ASSERT_EQ(solveProblem(deferred, constrained), QpStatus::kOptimal);
+  ASSERT_GT(deferred.stats().iterations, 0);
+  ASSERT_EQ(solveProblem(deferred, free), QpStatus::kOptimal);  // J0 formed in factorize()
+  EXPECT_EQ(deferred.x(), x_eager);
+
+  ASSERT_EQ(solveProblem(deferred, free), QpStatus::kOptimal);  // deferred: triangular solves
+  const Eigen::VectorXd x_solves = deferred.x();
+  EXPECT_LT((x_solves - x_eager).norm(), 1e-12 * x_eager.norm());
+  ASSERT_EQ(deferred.factorize(free.H), QpStatus::kOptimal);
+  ASSERT_EQ(deferred.solve(free.g, free.lb, free.ub, free.A, free.lbA, free.ubA),
+            QpStatus::kOptimal);
+  EXPECT_EQ(deferred.x(), x_solves);  // the same route again: the same bits
+
+  ASSERT_EQ(deferred.factorize(free.H), QpStatus::kOptimal);
+  deferred.formInverse();
+  ASSERT_EQ(deferred.solve(free.g, free.lb, free.ub, free.A, free.lbA, free.ubA),
+            QpStatus::kOptimal);
+  EXPECT_EQ(deferred.x(), x_eager);
 }
 
 TEST(DenseQpKernels, TheTriangularProductsAreTheProductsAndAlikeOnBothPaths) {
@@ -897,9 +1035,13 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
   infeasible.ubA = Eigen::VectorXd::Constant(1, kInf);
 
   DenseQpSolver solver(kMaxN, kMaxM, randomSetOptions());
+  QpOptions deferred_options = randomSetOptions();
+  deferred_options.defer_inverse = true;
+  DenseQpSolver deferred(kMaxN, kMaxM, deferred_options);
+  const QpProblem mhe_free = testing::makeMheLikeProblem(rng, 0);
   // Warm-up: anything lazily allocated (gtest, the loader) happens here, not below.
   ASSERT_EQ(solveProblem(solver, with_drops), QpStatus::kOptimal);
-  QpStatus s[4];
+  QpStatus s[4], d[3];
   int iterations = 0;
   long allocations = 0;
   {
@@ -912,6 +1054,9 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
     }
     s[2] = solveProblem(solver, mhe);
     s[3] = infeasible.solve(solver);
+    d[0] = solveProblem(deferred, mhe_free);  // L alone, triangular solves
+    d[1] = solveProblem(deferred, mhe);       // J0 formed in the solve
+    d[2] = solveProblem(deferred, mhe);       // J0 formed in the factorization
     allocations = counter.stop();
   }
   EXPECT_EQ(allocations, 0);
@@ -920,6 +1065,7 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
   EXPECT_EQ(s[1], QpStatus::kOptimal);
   EXPECT_EQ(s[2], QpStatus::kOptimal);
   EXPECT_EQ(s[3], QpStatus::kInfeasible);
+  for (const QpStatus status : d) EXPECT_EQ(status, QpStatus::kOptimal);
   // The counter does see allocations: a control that must count one.
   {
     AllocationCounter counter;

@@ -132,6 +132,38 @@ TEST(Mhe, NoHeapAllocationInEstimationOrPreparation) {
   EXPECT_TRUE(est.mhe().stats().qp_status == ocp::QpStatus::kOptimal);
 }
 
+TEST(Mhe, DeferringTheInverseGivesTheSameEstimatesToRoundingWithoutAllocating) {
+  // mhe.defer_inverse: the unconstrained windows solved by triangular solves, the constrained
+  // ones (held through a GPS dropout) from J0 as always; the estimates of the two must agree to
+  // rounding over a run that has both, and the deferred estimator must not allocate.
+  const KinematicModel model;
+  KinematicPlantOptions plant;
+  plant.kappa = 0.9;
+  plant.mu = 0.8;
+  plant.sensors.gps.dropout_start_s = 8.0;
+  plant.sensors.gps.dropout_duration_s = 3.0;
+  MheOptions deferred_options;
+  deferred_options.defer_inverse = true;
+  MheEstimator eager(model, MheOptions{}, false), deferred(model, deferred_options, false);
+  const auto a = test::drive(eager, plant, 9, 30.0, test::weave);
+  const auto b = test::drive(deferred, plant, 9, 30.0, test::weave);
+  ASSERT_EQ(a.size(), b.size());
+  int constrained = 0, unconstrained = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].estimate.valid, b[k].estimate.valid) << "sample " << k;
+    EXPECT_EQ(a[k].health.qp_status, b[k].health.qp_status) << "sample " << k;
+    EXPECT_LT((a[k].estimate.x - b[k].estimate.x).lpNorm<Eigen::Infinity>(), 1e-9)
+        << "sample " << k;
+    EXPECT_LT((a[k].estimate.p - b[k].estimate.p).lpNorm<Eigen::Infinity>(), 1e-9)
+        << "sample " << k;
+    (b[k].health.qp_iterations > 0 ? constrained : unconstrained) += 1;
+  }
+  EXPECT_GT(constrained, 5);
+  EXPECT_GT(unconstrained, 100);
+  MheEstimator fresh(model, deferred_options, false);
+  EXPECT_EQ(worstAllocations(fresh, 100, 0), 0);
+}
+
 TEST(Ekf, NoHeapAllocationInEstimation) {
   const KinematicModel model;
   EkfEstimator est(model, EkfOptions{}, false);
