@@ -106,12 +106,11 @@ inline bool cholesky(const double* H, std::ptrdiff_t ldh, int n, double toleranc
   return true;
 }
 
-inline void inverseOfCholesky(const double* L, std::ptrdiff_t ld, int n, double* J0,
-                              std::ptrdiff_t ldj, double* J0t, std::ptrdiff_t ldt,
+inline void inverseOfCholesky(const double* L, std::ptrdiff_t ld, int n, const double* inv_diag,
+                              double* J0, std::ptrdiff_t ldj, double* J0t, std::ptrdiff_t ldt,
                               double* j0_squared_norm) {
-  // 1 / L(k, k) is the reciprocal that scaled column k of L.
   double sq[4] = {0.0, 0.0, 0.0, 0.0};
-  for (int k = 0; k < n; ++k) inverseColumn(L, ld, J0, ldj, J0t, ldt, k, 1.0 / L[k + k * ld], sq);
+  for (int k = 0; k < n; ++k) inverseColumn(L, ld, J0, ldj, J0t, ldt, k, inv_diag[k], sq);
   *j0_squared_norm = (sq[0] + sq[1]) + (sq[2] + sq[3]);
 }
 

@@ -308,16 +308,17 @@ bool cholesky(const double* H, std::ptrdiff_t ldh, int n, double tolerance, doub
   return baseline::cholesky(H, ldh, n, tolerance, L, ld, inv_diag);
 }
 
-void inverseOfCholesky(const double* L, std::ptrdiff_t ld, int n, double* J0, std::ptrdiff_t ldj,
-                       double* J0t, std::ptrdiff_t ldt, double* j0_squared_norm, bool avx2) {
+void inverseOfCholesky(const double* L, std::ptrdiff_t ld, int n, const double* inv_diag,
+                       double* J0, std::ptrdiff_t ldj, double* J0t, std::ptrdiff_t ldt,
+                       double* j0_squared_norm, bool avx2) {
 #if FT_AVX2_KERNELS
   if (avx2 && avx2Available()) {
-    avx2::inverseOfCholesky(L, ld, n, J0, ldj, J0t, ldt, j0_squared_norm);
+    avx2::inverseOfCholesky(L, ld, n, inv_diag, J0, ldj, J0t, ldt, j0_squared_norm);
     return;
   }
 #endif
   (void)avx2;
-  baseline::inverseOfCholesky(L, ld, n, J0, ldj, J0t, ldt, j0_squared_norm);
+  baseline::inverseOfCholesky(L, ld, n, inv_diag, J0, ldj, J0t, ldt, j0_squared_norm);
 }
 
 void choleskySolve(const double* L, std::ptrdiff_t ld, int n, const double* inv_diag,

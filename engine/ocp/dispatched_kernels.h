@@ -30,11 +30,12 @@ bool choleskyAndInverse(const double* H, std::ptrdiff_t ldh, int n, double toler
 /// choleskyAndInverse in two halves, for a caller that may not need J0: cholesky() writes L
 /// alone (the same bits, the same failure) and the reciprocals 1 / L(k, k) that scaled its
 /// columns into inv_diag (size n), inverseOfCholesky() then J0, J0t and the sum of J0's squares
-/// from that L (the same bits as choleskyAndInverse's).
+/// from that L and inv_diag (the same bits as choleskyAndInverse's).
 bool cholesky(const double* H, std::ptrdiff_t ldh, int n, double tolerance, double* L,
               std::ptrdiff_t ld, double* inv_diag, bool avx2 = true);
-void inverseOfCholesky(const double* L, std::ptrdiff_t ld, int n, double* J0, std::ptrdiff_t ldj,
-                       double* J0t, std::ptrdiff_t ldt, double* j0_squared_norm, bool avx2 = true);
+void inverseOfCholesky(const double* L, std::ptrdiff_t ld, int n, const double* inv_diag,
+                       double* J0, std::ptrdiff_t ldj, double* J0t, std::ptrdiff_t ldt,
+                       double* j0_squared_norm, bool avx2 = true);
 
 /// x = (L L')^{-1} g for the lower triangle L of cholesky() and its inv_diag: forward
 /// substitution by columns of L into y (workspace, size n), then back substitution by its columns

@@ -179,8 +179,9 @@ QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
 void DenseQpSolver::formInverse() {
   if (inverse_formed_ || !factorized_) return;
   double j0_squared_norm = 0.0;
-  kernels::inverseOfCholesky(L_.data(), L_.rows(), n_, J0_.data(), J0_.rows(), J0t_.data(),
-                             J0t_.rows(), &j0_squared_norm, opts_.avx2_kernels);
+  kernels::inverseOfCholesky(L_.data(), L_.rows(), n_, l_inv_diag_.data(), J0_.data(),
+                             J0_.rows(), J0t_.data(), J0t_.rows(), &j0_squared_norm,
+                             opts_.avx2_kernels);
   j0_frobenius_ = std::sqrt(j0_squared_norm);
   inverse_formed_ = true;
 }
@@ -505,6 +506,7 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
 
   bool nan_bound = false;
   bool empty_range = false;
+  bool equality = false;
   for (int c = 0; c < n + m; ++c) {
     const double lo = c < n ? lb(c) : lbA(c - n);
     const double hi = c < n ? ub(c) : ubA(c - n);
@@ -514,6 +516,7 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
     upper_(c) = hi;
     state_[c] = 0;
     kind_[c] = lo == hi ? kEquality : (lo == -kInf && hi == kInf ? kFree : kInequality);
+    equality = equality || kind_[c] == kEquality;
   }
   if (nan_bound) return fail(QpStatus::kNonFinite);
 
@@ -525,39 +528,37 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
     row_norm_.head(m).setConstant(-1.0);
   }
 
-  // Unconstrained minimum x0 = -J0 (J0' g), two triangular products: their residual H x0 + g is
-  // about sqrt(cond(H)) times smaller than that of a product with an explicit H^{-1}. A NaN or
-  // Inf in g reaches x0, one in A reaches A x0 (x0 finite): checking those n + m numbers checks
-  // the n + m n inputs.
-  // Without J0 (defer_inverse) x0 is -L^{-T} (L^{-1} g) by two triangular solves; if it violates
-  // nothing it is the solution, else J0 is formed and the solve starts over as without the option.
-  const bool unconstrained_first = !inverse_formed_;
-  if (unconstrained_first) {
-    kernels::choleskySolve(L_.data(), L_.rows(), n, l_inv_diag_.data(), g.data(), work_.data(),
-                           x_.data(), opts_.avx2_kernels);
-    x_.head(n) = -x_.head(n);
-  } else {
-    lowerTimes(n, g.data(), work_.data());
-    work_.head(n) = -work_.head(n);
-    upperTimes(n, work_.data(), x_.data());
-  }
+  // Unconstrained minimum x0. A NaN or Inf in g reaches x0, one in A reaches A x0 (x0 finite):
+  // checking those n + m numbers checks the n + m n inputs.
   auto x = x_.head(n);
-  multiplyA(A);
-  ax_current_ = true;
-  if (!x.allFinite() || !ax_.head(m).allFinite()) return fail(QpStatus::kNonFinite);
-  if (empty_range) return fail(QpStatus::kInfeasible);
-  if (unconstrained_first) {
-    bool equality = false;
-    for (int c = 0; c < n + m && !equality; ++c) equality = kind_[c] == kEquality;
+  auto unconstrainedMinimum = [&](bool by_j0) {
+    if (by_j0) {
+      // x0 = -J0 (J0' g), two triangular products: their residual H x0 + g is about
+      // sqrt(cond(H)) times smaller than that of a product with an explicit H^{-1}.
+      lowerTimes(n, g.data(), work_.data());
+      work_.head(n) = -work_.head(n);
+      upperTimes(n, work_.data(), x_.data());
+    } else {
+      // Without J0 (defer_inverse): x0 = -L^{-T} (L^{-1} g) by two triangular solves.
+      kernels::choleskySolve(L_.data(), L_.rows(), n, l_inv_diag_.data(), g.data(),
+                             work_.data(), x_.data(), opts_.avx2_kernels);
+      x = -x;
+    }
+    multiplyA(A);
+    ax_current_ = true;
+    return x.allFinite() && ax_.head(m).allFinite();
+  };
+  if (!inverse_formed_) {
+    // If L's minimum breaks nothing it is the solution; else J0 is formed and the solve starts
+    // over from J0's minimum, as without the option.
+    if (!unconstrainedMinimum(false)) return fail(QpStatus::kNonFinite);
+    if (empty_range) return fail(QpStatus::kInfeasible);
     int side = 0;
     if (!equality && mostViolated(A, &side) < 0) return finish(QpStatus::kOptimal);
     formInverse();
-    lowerTimes(n, g.data(), work_.data());
-    work_.head(n) = -work_.head(n);
-    upperTimes(n, work_.data(), x_.data());
-    multiplyA(A);
-    if (!x.allFinite() || !ax_.head(m).allFinite()) return fail(QpStatus::kNonFinite);
   }
+  if (!unconstrainedMinimum(true)) return fail(QpStatus::kNonFinite);
+  if (empty_range) return fail(QpStatus::kInfeasible);
 
   // Equalities first: while only equalities are active no dual step can drop anything.
   for (int c = 0; c < n + m; ++c) {

@@ -483,7 +483,8 @@ TEST(DenseQpKernels, TheFactorizationInTwoHalvesGivesTheCombinedOnesBits) {
       ASSERT_TRUE(kernels::cholesky(H.data(), n, n, 1e-14, L2.data(), n, inv.data(), avx2));
       EXPECT_EQ(L2, L) << "n = " << n << (avx2 ? ", AVX2" : "");
       for (int k = 0; k < n; ++k) EXPECT_EQ(inv(k), 1.0 / L(k, k)) << "n = " << n;
-      kernels::inverseOfCholesky(L2.data(), n, n, J02.data(), n, J0t2.data(), n, &sq2, avx2);
+      kernels::inverseOfCholesky(L2.data(), n, n, inv.data(), J02.data(), n, J0t2.data(), n, &sq2,
+                                 avx2);
       EXPECT_EQ(J02, J0) << "n = " << n << (avx2 ? ", AVX2" : "");
       EXPECT_EQ(J0t2, J0t) << "n = " << n << (avx2 ? ", AVX2" : "");
       EXPECT_EQ(sq2, sq) << "n = " << n << (avx2 ? ", AVX2" : "");
