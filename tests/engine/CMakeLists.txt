@@ -6,6 +6,7 @@ ft_add_test(file_io_test SOURCES file_io_test.cc LIBS ft_engine Threads::Threads
 ft_add_test(csv_reader_test SOURCES csv_reader_test.cc LIBS ft_engine)
 ft_add_test(measurement_log_test SOURCES measurement_log_test.cc LIBS ft_engine)
 ft_add_test(line_search_test SOURCES line_search_test.cc LIBS ft_engine)
+ft_add_test(poly_trig_test SOURCES poly_trig_test.cc LIBS ft_engine)
 ft_add_test(rk4_sensitivity_test SOURCES rk4_sensitivity_test.cc LIBS ft_vehicle)
 ft_add_test(condensing_test SOURCES condensing_test.cc LIBS ft_vehicle)
 ft_add_test(riccati_test SOURCES riccati_test.cc LIBS ft_engine)
