@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "engine/ocp/line_search.h"
 
@@ -14,11 +15,23 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // below it are noise: without this allowance the line search rejects the last Gauss–Newton steps
 // (|w| ~ 1e-8) at random and the step-norm test is never reached for tol below ~1e-8.
 constexpr double kCostRoundoff = 100.0 * std::numeric_limits<double>::epsilon();
+
+// The model with NmpcOptions::polynomial_trig applied (a model without the choice must be left
+// at the library's; the controller's factory refuses the option for it).
+template <class Model>
+Model withTrig(const Model& model, bool polynomial) {
+  if constexpr (std::is_same_v<Model, KinematicModel>) {
+    return withPolynomialTrig(model, polynomial);
+  } else {
+    (void)polynomial;
+    return model;
+  }
+}
 }  // namespace
 
 template <class Model>
 NmpcT<Model>::NmpcT(const Model& model, const NmpcOptions& options)
-    : model_(model),
+    : model_(withTrig(model, options.polynomial_trig)),
       options_(options),
       N_(options.horizon),
       integrator_(model_, options.sample_period_s, options.integrator_steps),
@@ -31,6 +44,7 @@ NmpcT<Model>::NmpcT(const Model& model, const NmpcOptions& options)
       ref_heading_(Eigen::VectorXd::Zero(options.horizon + 1)),
       z_(options.horizon + 1, Vz::Zero()),
       u_(options.horizon, ControlVec::Zero()),
+      z_next_(options.horizon, Vz::Zero()),
       dg_du1hat_(Eigen::VectorXd::Zero(kNu * options.horizon)),
       delta_base_(Eigen::VectorXd::Zero(options.horizon + 1)),
       delta_z0_(Eigen::MatrixXd::Zero(options.horizon + 1, NZ)),
@@ -118,12 +132,12 @@ void NmpcT<Model>::initialize(const Vz& z0, double u1_guess_mps) {
 template <class Model>
 void NmpcT<Model>::linearize(bool extend) {
   if (options_.lateral_weight_factor != 1.0) setPositionRows();  // they turn with the reference
-  Vz z_next;
+  integrator_.integrateIntervals(z_.data(), u_.data(), N_, z_next_.data(), &cond_.A(0),
+                                 &cond_.B(0));
+  if (extend) z_[N_] = z_next_[N_ - 1];  // the shifted guess's new last state
   for (int i = 0; i <= N_; ++i) {
     if (i < N_) {
-      integrator_.integrate(z_[i], u_[i], z_next, cond_.A(i), cond_.B(i));
-      if (extend && i == N_ - 1) z_[N_] = z_next;  // the shifted guess's new last state
-      cond_.c(i) = z_next - z_[i + 1];
+      cond_.c(i) = z_next_[i] - z_[i + 1];
       cond_.q0(i) = cond_.Ru(i) * ControlVec(u_[i](Ix::u1) - u1_hat_prep_, u_[i](Ix::u2));
     }
     cond_.r0(i) = cond_.Rz(i).col(Ix::x) * (z_[i](Ix::x) - ref_xy_(0, i)) +

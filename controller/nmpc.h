@@ -71,6 +71,10 @@ struct NmpcOptions {
   /// slack's bound is active, the dense QP where one is (docs/design.md, section 6); false: the
   /// dense QP every sample, full condensing as the paper's.
   bool riccati_step = false;
+  /// The prediction model's motion takes engine/poly_trig.h's sines, cosines and tangents,
+  /// four intervals at a time (KinematicModel::setPolynomialTrig; the kinematic model only):
+  /// a shorter preparation, other bits.
+  bool polynomial_trig = false;
 };
 
 /// Solver health of the last feedback phase.
@@ -194,6 +198,7 @@ class NmpcT {
   Eigen::VectorXd ref_heading_;
   std::vector<Vz> z_;          // solution / guess states z_0..z_N
   std::vector<ControlVec> u_;  // solution / guess controls u_0..u_{N-1}
+  std::vector<Vz> z_next_;     // the linearization's F(z_i, u_i), i < N
   double u1_hat_prep_ = 0.0;   // speed reference the preparation linearized with
   bool prepared_ = false;
   bool expansion_pending_ = false;  // z_1..z_N still await the last feedback's expansion

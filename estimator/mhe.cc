@@ -28,7 +28,7 @@ ocp::QpOptions qpOptions(const MheOptions& options) {
 }  // namespace
 
 Mhe::Mhe(const KinematicModel& model, const MheOptions& options, bool fixed_params)
-    : model_(model),
+    : model_(withPolynomialTrig(model, options.polynomial_trig)),
       options_(options),
       fixed_params_(fixed_params),
       N_(options.horizon),
@@ -38,6 +38,7 @@ Mhe::Mhe(const KinematicModel& model, const MheOptions& options, bool fixed_para
       qp_solver_gps_lost_(kNz + kNu * options.horizon, 0, qpOptions(options)),
       z_(options.horizon + 1, AugVec::Zero()),
       u_(options.horizon, ControlVec::Zero()),
+      z_next_(options.horizon, AugVec::Zero()),
       ys_(options.horizon + 1, Vec3::Zero()),
       valid_(options.horizon + 1, 1),
       yu_(options.horizon, ControlVec::Zero()),
@@ -177,11 +178,9 @@ void Mhe::factorizeWithoutFix(int n) {
 
 void Mhe::linearize() {
   const int n = n_;
-  AugVec z_next;
-  for (int i = 0; i < N_; ++i) {
-    integrator_.integrate(z_[i], u_[i], z_next, cond_.A(i), cond_.B(i));
-    cond_.c(i) = z_next - z_[i + 1];
-  }
+  integrator_.integrateIntervals(z_.data(), u_.data(), N_, z_next_.data(), &cond_.A(0),
+                                 &cond_.B(0));
+  for (int i = 0; i < N_; ++i) cond_.c(i) = z_next_[i] - z_[i + 1];
   Vec3 h;
   MatYZ J_h_z;
   for (int j = 0; j <= N_; ++j) {

@@ -97,6 +97,9 @@ struct MheOptions {
   /// The QP's J0 = L^{-T} formed only where a solve adds a constraint (ocp::QpOptions::
   /// defer_inverse): a shorter preparation for a longer estimation phase.
   bool defer_inverse = false;
+  /// The model's motion takes engine/poly_trig.h's sines, cosines and tangents, four intervals
+  /// at a time (KinematicModel::setPolynomialTrig): a shorter preparation, other bits.
+  bool polynomial_trig = false;
   StartupOptions startup;      ///< used by MheEstimator, not by the solver
 };
 
@@ -224,6 +227,7 @@ class Mhe {
   // Window: guess / solution and measurements.
   std::vector<AugVec> z_;         // z_0 .. z_M
   std::vector<ControlVec> u_;     // u_0 .. u_{M-1}
+  std::vector<AugVec> z_next_;    // the linearization's F(z_i, u_i), i < M
   std::vector<Vec3> ys_;          // state measurements of nodes 0..M (node n: the prediction)
   std::vector<char> valid_;       // GPS valid of nodes 0..M
   std::vector<ControlVec> yu_;    // input measurements of intervals 0..M-1

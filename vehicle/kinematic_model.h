@@ -41,6 +41,17 @@ class KinematicModel {
   double wheelbase_m() const { return wheelbase_m_; }
   double antenna_offset_m() const { return antenna_offset_m_; }
 
+  /// With true, the motion of Eq. 1 (f, its Jacobians and sensitivities, the RK4 intervals) takes
+  /// its sines, cosines and tangents from engine/poly_trig.h's polynomials instead of the
+  /// library's: within a few ulp of them, and four intervals at a time in the lanes of an AVX2
+  /// register. The measurement function keeps the library's. Default false: the library's.
+  void setPolynomialTrig(bool on) { polynomial_trig_ = on; }
+  bool polynomialTrig() const { return polynomial_trig_; }
+  friend KinematicModel withPolynomialTrig(KinematicModel m, bool on) {
+    m.setPolynomialTrig(on);
+    return m;
+  }
+
   /// dz/dt of Eq. 1 (zero for the parameters).
   AugVec f(const AugVec& z, const ControlVec& u) const;
 
@@ -67,6 +78,13 @@ class KinematicModel {
   /// computing nothing, where the build or the CPU has no AVX2 path.
   bool integrateWithSensitivityAvx2(const AugVec& z0, const ControlVec& u, double h, int steps,
                                     AugVec& z_next, MatZZ& A, MatZU& B) const;
+  /// integrateWithSensitivityAvx2 for n independent intervals (z0[i], u[i]), four at a time in
+  /// the lanes of a register: the same bits, with four intervals' trigonometry in flight where
+  /// one interval's stages would wait on their own. Returns false, computing nothing, where the
+  /// build or the CPU has no AVX2 path.
+  bool integrateIntervalsWithSensitivityAvx2(const AugVec* z0, const ControlVec* u, int n,
+                                             double h, int steps, AugVec* z_next, MatZZ* A,
+                                             MatZU* B) const;
 
   /// State-dependent part of Eq. 6: (GPS antenna x, y, steering angle).
   Vec3 hState(const AugVec& z) const;
@@ -80,6 +98,7 @@ class KinematicModel {
  private:
   double wheelbase_m_;
   double antenna_offset_m_;
+  bool polynomial_trig_ = false;
 };
 
 }  // namespace ft

@@ -34,6 +34,15 @@ template <class Model>
 struct HasAvx2Interval<Model, std::void_t<decltype(&Model::integrateWithSensitivityAvx2)>>
     : std::true_type {};
 
+/// Whether a model brings its own vectorized run of several intervals
+/// (integrateIntervalsWithSensitivityAvx2) that gives the generic loop's bits.
+template <class Model, class = void>
+struct HasAvx2Intervals : std::false_type {};
+template <class Model>
+struct HasAvx2Intervals<
+    Model, std::void_t<decltype(&Model::integrateIntervalsWithSensitivityAvx2)>>
+    : std::true_type {};
+
 /// One interval of `steps` RK4 steps of length dt_s / steps, with controls held constant.
 template <class Model>
 class Rk4Sensitivity {
@@ -98,6 +107,17 @@ class Rk4Sensitivity {
     z_next = z;
     A = S.template leftCols<NZ>();
     B = S.template rightCols<NU>();
+  }
+
+  /// integrate(z0[i], u[i], z_next[i], A[i], B[i]) for the n independent intervals i < n, with
+  /// the same bits; on the model's AVX2 run of several intervals where it has one.
+  void integrateIntervals(const Vz* z0, const Vu* u, int n, Vz* z_next, Mzz* A, Mzu* B) const {
+    if constexpr (HasAvx2Intervals<Model>::value) {
+      if (avx2_ &&
+          model_.integrateIntervalsWithSensitivityAvx2(z0, u, n, h_, steps_, z_next, A, B))
+        return;
+    }
+    for (int i = 0; i < n; ++i) integrate(z0[i], u[i], z_next[i], A[i], B[i]);
   }
 
   /// Use the model's AVX2 interval where it has one and the CPU has AVX2 (the default; the

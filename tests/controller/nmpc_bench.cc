@@ -82,6 +82,29 @@ void BM_Rk4WithSensitivities15Intervals(benchmark::State& st) {
 }
 BENCHMARK(BM_Rk4WithSensitivities15Intervals);
 
+// The same 15 intervals as one run (Rk4Sensitivity::integrateIntervals): on the model's AVX2
+// path, four intervals in the lanes of a register.
+// Arg 1: with engine/poly_trig.h's polynomials (KinematicModel::setPolynomialTrig).
+void BM_Rk4WithSensitivities15IntervalsAtOnce(benchmark::State& st) {
+  KinematicModel model;
+  model.setPolynomialTrig(st.range(0) != 0);
+  const Nmpc::Integrator F(model, 0.2, 1);
+  std::vector<AugVec> z(15), zn(15);
+  std::vector<ControlVec> u(15);
+  std::vector<MatZZ> A(15);
+  std::vector<MatZU> B(15);
+  for (int i = 0; i < 15; ++i) {
+    z[i] = augment(StateVec(0, 0.1, 0.05, 10 * kDeg), ParamVec(0.9, 0.8));
+    u[i] = ControlVec(1.5, 0.1);
+  }
+  for (auto _ : st) {
+    F.integrateIntervals(z.data(), u.data(), 15, zn.data(), A.data(), B.data());
+    benchmark::DoNotOptimize(A.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Rk4WithSensitivities15IntervalsAtOnce)->Arg(0)->Arg(1);
+
 using Cond15 = ocp::Condensing<kNz, kNu, 2>;
 
 /// The NMPC's problem (N = 15): RK4 linearizations along a turn, its two position rows per node

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "engine/ocp/dispatched_kernels.h"
 #include "engine/random.h"
 #include "vehicle/kinematic_model.h"
@@ -13,8 +15,10 @@ using Integrator = ocp::Rk4Sensitivity<KinematicModel>;
 constexpr double kTs = 0.2;
 
 TEST(Rk4Sensitivity, SensitivitiesMatchCentralDifferencesOfTheDiscreteMap) {
-  const KinematicModel m(1.4, 0.4);
   RandomStream r(21, "rk4");
+  for (const bool polynomial : {false, true}) {
+  KinematicModel m(1.4, 0.4);
+  m.setPolynomialTrig(polynomial);
   for (int steps : {1, 3}) {
     const Integrator F(m, kTs, steps);
     for (int trial = 0; trial < 100; ++trial) {
@@ -42,15 +46,19 @@ TEST(Rk4Sensitivity, SensitivitiesMatchCentralDifferencesOfTheDiscreteMap) {
       }
     }
   }
+  }
 }
 
 TEST(Rk4Sensitivity, TheKinematicModelsAvx2IntervalGivesTheGenericLoopsBits) {
   // The AVX2 interval of the kinematic model against the generic RK4 loop with
   // fWithSensitivity: z_next, A and B equal to the last bit, for one and several steps, an
-  // interval of another length and states from the whole range the solvers see.
+  // interval of another length and states from the whole range the solvers see, with either
+  // trigonometry.
   if (!ocp::kernels::avx2Available()) GTEST_SKIP() << "no AVX2 path on this CPU or build";
-  const KinematicModel m(1.4, 0.4);
   RandomStream r(23, "rk4/avx2");
+  for (const bool polynomial : {false, true}) {
+  KinematicModel m(1.4, 0.4);
+  m.setPolynomialTrig(polynomial);
   for (const int steps : {1, 2, 5}) {
     for (const double dt : {kTs, 0.05}) {
       const Integrator wide(m, dt, steps);
@@ -75,6 +83,52 @@ TEST(Rk4Sensitivity, TheKinematicModelsAvx2IntervalGivesTheGenericLoopsBits) {
         }
       }
     }
+  }
+  }
+}
+
+TEST(Rk4Sensitivity, TheKinematicModelsRunOfIntervalsGivesEachIntervalsGenericBits) {
+  // integrateIntervals, four intervals in a register's lanes on the AVX2 path, against the
+  // generic loop interval by interval: every z_next, A and B equal to the last bit, for runs of
+  // 1 to 9 intervals (whole and partial groups of four), several steps and interval lengths,
+  // with the library's trigonometry and with the polynomials (engine/poly_trig.h).
+  if (!ocp::kernels::avx2Available()) GTEST_SKIP() << "no AVX2 path on this CPU or build";
+  RandomStream r(24, "rk4/intervals");
+  for (const bool polynomial : {false, true}) {
+  KinematicModel m(1.4, 0.4);
+  m.setPolynomialTrig(polynomial);
+  for (const int steps : {1, 2, 5}) {
+    for (const double dt : {kTs, 0.05}) {
+      const Integrator wide(m, dt, steps);
+      Integrator generic(m, dt, steps);
+      generic.setAvx2Kernels(false);
+      for (int n = 1; n <= 9; ++n) {
+        std::vector<AugVec> z(n), zn(n);
+        std::vector<ControlVec> u(n);
+        std::vector<MatZZ> A(n);
+        std::vector<MatZU> B(n);
+        for (int i = 0; i < n; ++i) {
+          z[i] << r.uniform(-50, 50), r.uniform(-50, 50), r.uniform(-7, 7), r.uniform(-0.6, 0.6),
+              r.uniform(0.02, 1.2), r.uniform(0.3, 1.2);
+          u[i] = ControlVec(r.uniform(-1, 3), r.uniform(-0.6, 0.6));
+        }
+        wide.integrateIntervals(z.data(), u.data(), n, zn.data(), A.data(), B.data());
+        for (int i = 0; i < n; ++i) {
+          AugVec zg;
+          MatZZ Ag;
+          MatZU Bg;
+          generic.integrate(z[i], u[i], zg, Ag, Bg);
+          for (int e = 0; e < kNz; ++e) {
+            EXPECT_EQ(zn[i](e), zg(e)) << "n " << n << ", interval " << i << ", z(" << e << ")";
+            for (int j = 0; j < kNz; ++j)
+              EXPECT_EQ(A[i](e, j), Ag(e, j)) << "n " << n << ", interval " << i;
+            for (int j = 0; j < kNu; ++j)
+              EXPECT_EQ(B[i](e, j), Bg(e, j)) << "n " << n << ", interval " << i;
+          }
+        }
+      }
+    }
+  }
   }
 }
 
