@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 #include "engine/ocp/dispatched_kernels.h"
@@ -17,119 +18,121 @@ constexpr double kTs = 0.2;
 TEST(Rk4Sensitivity, SensitivitiesMatchCentralDifferencesOfTheDiscreteMap) {
   RandomStream r(21, "rk4");
   for (const bool polynomial : {false, true}) {
-  KinematicModel m(1.4, 0.4);
-  m.setPolynomialTrig(polynomial);
-  for (int steps : {1, 3}) {
-    const Integrator F(m, kTs, steps);
-    for (int trial = 0; trial < 100; ++trial) {
-      AugVec z;
-      z << r.uniform(-5, 5), r.uniform(-5, 5), r.uniform(-3, 3), r.uniform(-0.6, 0.6),
-          r.uniform(0.4, 1), r.uniform(0.4, 1);
-      const ControlVec u(r.uniform(0, 3), r.uniform(-0.6, 0.6));
-      AugVec zn;
-      MatZZ A;
-      MatZU B;
-      F.integrate(z, u, zn, A, B);
-      EXPECT_LT((zn - F.integrate(z, u)).norm(), 1e-14);
-      const double h = 1e-6;
-      for (int j = 0; j < kNz; ++j) {
-        AugVec dz = AugVec::Zero();
-        dz(j) = h;
-        const AugVec fd = (F.integrate(z + dz, u) - F.integrate(z - dz, u)) / (2 * h);
-        EXPECT_LT((fd - A.col(j)).norm(), 1e-8) << "steps " << steps << " column " << j;
-      }
-      for (int j = 0; j < kNu; ++j) {
-        ControlVec du = ControlVec::Zero();
-        du(j) = h;
-        const AugVec fd = (F.integrate(z, u + du) - F.integrate(z, u - du)) / (2 * h);
-        EXPECT_LT((fd - B.col(j)).norm(), 1e-8) << "steps " << steps << " column " << j;
+    KinematicModel m(1.4, 0.4);
+    m.setPolynomialTrig(polynomial);
+    for (int steps : {1, 3}) {
+      const Integrator F(m, kTs, steps);
+      for (int trial = 0; trial < 100; ++trial) {
+        AugVec z;
+        z << r.uniform(-5, 5), r.uniform(-5, 5), r.uniform(-3, 3), r.uniform(-0.6, 0.6),
+            r.uniform(0.4, 1), r.uniform(0.4, 1);
+        const ControlVec u(r.uniform(0, 3), r.uniform(-0.6, 0.6));
+        AugVec zn;
+        MatZZ A;
+        MatZU B;
+        F.integrate(z, u, zn, A, B);
+        EXPECT_LT((zn - F.integrate(z, u)).norm(), 1e-14);
+        const double h = 1e-6;
+        for (int j = 0; j < kNz; ++j) {
+          AugVec dz = AugVec::Zero();
+          dz(j) = h;
+          const AugVec fd = (F.integrate(z + dz, u) - F.integrate(z - dz, u)) / (2 * h);
+          EXPECT_LT((fd - A.col(j)).norm(), 1e-8) << "steps " << steps << " column " << j;
+        }
+        for (int j = 0; j < kNu; ++j) {
+          ControlVec du = ControlVec::Zero();
+          du(j) = h;
+          const AugVec fd = (F.integrate(z, u + du) - F.integrate(z, u - du)) / (2 * h);
+          EXPECT_LT((fd - B.col(j)).norm(), 1e-8) << "steps " << steps << " column " << j;
+        }
       }
     }
   }
+}
+
+// A state and a control from the whole range the solvers see.
+void randomInterval(RandomStream& r, AugVec& z, ControlVec& u) {
+  z << r.uniform(-50, 50), r.uniform(-50, 50), r.uniform(-7, 7), r.uniform(-0.6, 0.6),
+      r.uniform(0.02, 1.2), r.uniform(0.3, 1.2);
+  u = ControlVec(r.uniform(-1, 3), r.uniform(-0.6, 0.6));
+}
+
+// z_next, A and B of an interval equal to the generic loop's to the last bit.
+void expectGenericBits(const Integrator& generic, const AugVec& z, const ControlVec& u,
+                       const AugVec& zn, const MatZZ& A, const MatZU& B, const std::string& where) {
+  AugVec zg;
+  MatZZ Ag;
+  MatZU Bg;
+  generic.integrate(z, u, zg, Ag, Bg);
+  for (int i = 0; i < kNz; ++i) {
+    EXPECT_EQ(zn(i), zg(i)) << where << ", z(" << i << ")";
+    for (int j = 0; j < kNz; ++j)
+      EXPECT_EQ(A(i, j), Ag(i, j)) << where << ", A(" << i << ", " << j << ")";
+    for (int j = 0; j < kNu; ++j)
+      EXPECT_EQ(B(i, j), Bg(i, j)) << where << ", B(" << i << ", " << j << ")";
+  }
+}
+
+// check(wide, generic, where) for the AVX2 path and the generic loop of the same integrator,
+// with either trigonometry, for one and several steps and an interval of another length.
+template <class Check>
+void forEachAvx2AndGenericPair(Check check) {
+  for (const bool polynomial : {false, true}) {
+    KinematicModel m(1.4, 0.4);
+    m.setPolynomialTrig(polynomial);
+    for (const int steps : {1, 2, 5}) {
+      for (const double dt : {kTs, 0.05}) {
+        const Integrator wide(m, dt, steps);
+        Integrator generic(m, dt, steps);
+        generic.setAvx2Kernels(false);
+        check(wide, generic,
+              "polynomial " + std::to_string(polynomial) + ", steps " + std::to_string(steps) +
+                  ", dt " + std::to_string(dt));
+      }
+    }
   }
 }
 
 TEST(Rk4Sensitivity, TheKinematicModelsAvx2IntervalGivesTheGenericLoopsBits) {
   // The AVX2 interval of the kinematic model against the generic RK4 loop with
-  // fWithSensitivity: z_next, A and B equal to the last bit, for one and several steps, an
-  // interval of another length and states from the whole range the solvers see, with either
-  // trigonometry.
+  // fWithSensitivity, with either trigonometry.
   if (!ocp::kernels::avx2Available()) GTEST_SKIP() << "no AVX2 path on this CPU or build";
   RandomStream r(23, "rk4/avx2");
-  for (const bool polynomial : {false, true}) {
-  KinematicModel m(1.4, 0.4);
-  m.setPolynomialTrig(polynomial);
-  for (const int steps : {1, 2, 5}) {
-    for (const double dt : {kTs, 0.05}) {
-      const Integrator wide(m, dt, steps);
-      Integrator generic(m, dt, steps);
-      generic.setAvx2Kernels(false);
-      for (int trial = 0; trial < 50; ++trial) {
-        AugVec z;
-        z << r.uniform(-50, 50), r.uniform(-50, 50), r.uniform(-7, 7), r.uniform(-0.6, 0.6),
-            r.uniform(0.02, 1.2), r.uniform(0.3, 1.2);
-        const ControlVec u(r.uniform(-1, 3), r.uniform(-0.6, 0.6));
-        AugVec zn[2];
-        MatZZ A[2];
-        MatZU B[2];
-        wide.integrate(z, u, zn[0], A[0], B[0]);
-        generic.integrate(z, u, zn[1], A[1], B[1]);
-        for (int i = 0; i < kNz; ++i) {
-          EXPECT_EQ(zn[0](i), zn[1](i)) << "steps " << steps << ", z(" << i << ")";
-          for (int j = 0; j < kNz; ++j)
-            EXPECT_EQ(A[0](i, j), A[1](i, j)) << "A(" << i << ", " << j << ")";
-          for (int j = 0; j < kNu; ++j)
-            EXPECT_EQ(B[0](i, j), B[1](i, j)) << "B(" << i << ", " << j << ")";
+  forEachAvx2AndGenericPair(
+      [&](const Integrator& wide, const Integrator& generic, const std::string& where) {
+        for (int trial = 0; trial < 50; ++trial) {
+          AugVec z, zn;
+          ControlVec u;
+          MatZZ A;
+          MatZU B;
+          randomInterval(r, z, u);
+          wide.integrate(z, u, zn, A, B);
+          expectGenericBits(generic, z, u, zn, A, B, where);
         }
-      }
-    }
-  }
-  }
+      });
 }
 
 TEST(Rk4Sensitivity, TheKinematicModelsRunOfIntervalsGivesEachIntervalsGenericBits) {
   // integrateIntervals, four intervals in a register's lanes on the AVX2 path, against the
-  // generic loop interval by interval: every z_next, A and B equal to the last bit, for runs of
-  // 1 to 9 intervals (whole and partial groups of four), several steps and interval lengths,
-  // with the library's trigonometry and with the polynomials (engine/poly_trig.h).
+  // generic loop interval by interval, for runs of 1 to 9 intervals (whole and partial groups of
+  // four), with the library's trigonometry and with the polynomials (engine/poly_trig.h).
   if (!ocp::kernels::avx2Available()) GTEST_SKIP() << "no AVX2 path on this CPU or build";
   RandomStream r(24, "rk4/intervals");
-  for (const bool polynomial : {false, true}) {
-  KinematicModel m(1.4, 0.4);
-  m.setPolynomialTrig(polynomial);
-  for (const int steps : {1, 2, 5}) {
-    for (const double dt : {kTs, 0.05}) {
-      const Integrator wide(m, dt, steps);
-      Integrator generic(m, dt, steps);
-      generic.setAvx2Kernels(false);
-      for (int n = 1; n <= 9; ++n) {
-        std::vector<AugVec> z(n), zn(n);
-        std::vector<ControlVec> u(n);
-        std::vector<MatZZ> A(n);
-        std::vector<MatZU> B(n);
-        for (int i = 0; i < n; ++i) {
-          z[i] << r.uniform(-50, 50), r.uniform(-50, 50), r.uniform(-7, 7), r.uniform(-0.6, 0.6),
-              r.uniform(0.02, 1.2), r.uniform(0.3, 1.2);
-          u[i] = ControlVec(r.uniform(-1, 3), r.uniform(-0.6, 0.6));
-        }
-        wide.integrateIntervals(z.data(), u.data(), n, zn.data(), A.data(), B.data());
-        for (int i = 0; i < n; ++i) {
-          AugVec zg;
-          MatZZ Ag;
-          MatZU Bg;
-          generic.integrate(z[i], u[i], zg, Ag, Bg);
-          for (int e = 0; e < kNz; ++e) {
-            EXPECT_EQ(zn[i](e), zg(e)) << "n " << n << ", interval " << i << ", z(" << e << ")";
-            for (int j = 0; j < kNz; ++j)
-              EXPECT_EQ(A[i](e, j), Ag(e, j)) << "n " << n << ", interval " << i;
-            for (int j = 0; j < kNu; ++j)
-              EXPECT_EQ(B[i](e, j), Bg(e, j)) << "n " << n << ", interval " << i;
-          }
-        }
+  forEachAvx2AndGenericPair([&](const Integrator& wide, const Integrator& generic,
+                                const std::string& where) {
+    for (int n = 1; n <= 9; ++n) {
+      std::vector<AugVec> z(n), zn(n);
+      std::vector<ControlVec> u(n);
+      std::vector<MatZZ> A(n);
+      std::vector<MatZU> B(n);
+      for (int i = 0; i < n; ++i) randomInterval(r, z[i], u[i]);
+      wide.integrateIntervals(z.data(), u.data(), n, zn.data(), A.data(), B.data());
+      for (int i = 0; i < n; ++i) {
+        expectGenericBits(generic, z[i], u[i], zn[i], A[i], B[i],
+                          where + ", n " + std::to_string(n) + ", interval " + std::to_string(i));
       }
     }
-  }
-  }
+  });
 }
 
 TEST(Rk4Sensitivity, OneStepPerIntervalIsWithinMicrometresOfAFineIntegration) {
