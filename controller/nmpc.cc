@@ -45,6 +45,8 @@ NmpcT<Model>::NmpcT(const Model& model, const NmpcOptions& options)
       z_(options.horizon + 1, Vz::Zero()),
       u_(options.horizon, ControlVec::Zero()),
       z_next_(options.horizon, Vz::Zero()),
+      working_set_(kNu * options.horizon + 1 + 2 * options.horizon, 0),
+      working_side_(kNu * options.horizon + 1 + 2 * options.horizon, 0),
       dg_du1hat_(Eigen::VectorXd::Zero(kNu * options.horizon)),
       delta_base_(Eigen::VectorXd::Zero(options.horizon + 1)),
       delta_z0_(Eigen::MatrixXd::Zero(options.horizon + 1, NZ)),
@@ -127,6 +129,7 @@ void NmpcT<Model>::initialize(const Vz& z0, double u1_guess_mps) {
   riccati_prepared_ = false;
   dense_next_ = false;
   riccati_expansion_ = false;
+  working_set_pending_ = false;
 }
 
 template <class Model>
@@ -215,7 +218,23 @@ void NmpcT<Model>::prepareDenseQp() {
     delta_base_(i) = z_[i](Ix::delta) + cond_.e(i)(Ix::delta);
     delta_z0_.row(i) = cond_.G(i).row(Ix::delta).head(NZ);
   }
+  // The last dense solve's working set, read before the factorization starts a new one.
+  int working = 0;
+  if (working_set_pending_) {
+    for (int c = 0; c < n + 2 * N_; ++c) {
+      const int side = qp_solver_.activeSide(c);
+      if (side == 0) continue;
+      working_set_[working] = c;
+      working_side_[working++] = static_cast<std::int8_t>(side);
+    }
+  }
+  working_set_pending_ = false;
   prepared_ = qp_solver_.factorize(qp_.H) == ocp::QpStatus::kOptimal;
+  // One constraint (the slack's bound, most samples) is added in one iteration from a cold
+  // start too.
+  if (prepared_ && working >= 2) {
+    qp_solver_.prepareWorkingSet(working_set_.data(), working_side_.data(), working, qp_.A);
+  }
 }
 
 template <class Model>
@@ -245,6 +264,7 @@ bool NmpcT<Model>::riccatiStep(const Vz& z0, double u1_hat_mps, Eigen::VectorXd&
 template <class Model>
 bool NmpcT<Model>::solveQp(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w) {
   const int nu = kNu * N_, n = nu + 1;
+  working_set_pending_ = false;
   if (riccati_prepared_) {
     if (riccatiStep(z0, u1_hat_mps, w)) return true;
     // A constraint is active: the dense route, prepared now, and in the next preparations for
@@ -284,6 +304,7 @@ bool NmpcT<Model>::solveQp(const Vz& z0, double u1_hat_mps, Eigen::VectorXd& w) 
   stats_.active_constraints = qp_solver_.stats().active_constraints;
   dense_next_ = true;
   if (status != ocp::QpStatus::kOptimal) return false;
+  working_set_pending_ = options_.warm_start_qp;
   const auto x = qp_solver_.x();
   if (!x.allFinite()) return false;
   w.head<NZ>() = dz0;

@@ -75,6 +75,12 @@ struct NmpcOptions {
   /// four intervals at a time (KinematicModel::setPolynomialTrig; the kinematic model only):
   /// a shorter preparation, other bits.
   bool polynomial_trig = false;
+  /// The dense QP's solve starts from the last dense solve's working set, added to the
+  /// factorization in the preparation (ocp::DenseQpSolver::prepareWorkingSet), where that held
+  /// at least two constraints: a run's catch-up on its bounds then takes a few iterations of its
+  /// feedback instead of one per active bound. The same solutions to the QP's tolerances, other
+  /// bits; false = every solve from the unconstrained minimum, as the paper's.
+  bool warm_start_qp = false;
 };
 
 /// Solver health of the last feedback phase.
@@ -199,6 +205,11 @@ class NmpcT {
   std::vector<Vz> z_;          // solution / guess states z_0..z_N
   std::vector<ControlVec> u_;  // solution / guess controls u_0..u_{N-1}
   std::vector<Vz> z_next_;     // the linearization's F(z_i, u_i), i < N
+  // warm_start_qp: the last feedback solved the dense QP, whose working set (constraint, side)
+  // the next preparation of the dense QP reads from the solver and starts the solver from.
+  bool working_set_pending_ = false;
+  std::vector<int> working_set_;
+  std::vector<std::int8_t> working_side_;
   double u1_hat_prep_ = 0.0;   // speed reference the preparation linearized with
   bool prepared_ = false;
   bool expansion_pending_ = false;  // z_1..z_N still await the last feedback's expansion

@@ -160,6 +160,7 @@ NmpcOptions nmpcOptionsFrom(const ScenarioReader& sc) {
   o.max_qp_iterations = static_cast<int>(sc.getInt("nmpc.max_qp_iterations"));
   o.riccati_step = sc.getBool("nmpc.riccati_step");
   o.polynomial_trig = sc.getBool("nmpc.polynomial_trig");
+  o.warm_start_qp = sc.getBool("nmpc.warm_start_qp");
   o.max_failures = o.horizon;
   if (o.speed_min_mps > o.speed_max_mps) {
     throw ScenarioError("scenario", "nmpc.speed_min_mps",
@@ -191,6 +192,7 @@ ControllerComponent nmpcComponent() {
     integer("nmpc.max_qp_iterations", 400, closed(1, 10000), "iteration limit of the QP solver in one sample (at N = 30 a run's start takes up to 121-159)"),
     flag("nmpc.riccati_step", false, "the step by a Riccati recursion while no constraint but the steering slack's bound is active, the dense QP (full condensing) where one is; false = the dense QP every sample, as the paper"),
     flag("nmpc.polynomial_trig", false, "the prediction model's motion takes the project's own sine, cosine and tangent polynomials (within 2 ulp of the library's), four intervals of the horizon at a time: a shorter preparation, other bits; the kinematic model only (nmpc.wheel_lag_s = 0); false = the C library's"),
+    flag("nmpc.warm_start_qp", false, "the dense QP's solve starts from the last sample's working set, added to the factorization in the preparation: a run's catch-up on its speed and steering-rate bounds then takes a few iterations instead of one per active bound; the same solutions to the QP's tolerances, other bits; false = every solve from the unconstrained minimum, as the paper's"),
     real("nmpc.lateral_integral_gain_1ps", "1/s", 0.0, closed(0, 10), "offset-free tracking: gain k_i of the estimated lateral offset's integral that shifts the references sideways; 0 = off (the paper's)"),
     real("nmpc.lateral_integral_max_m", "m", 0.3, closed(0, 5), "offset-free tracking: bound of the references' sideways shift"),
     real("nmpc.wheel_observer_gain", "", 1.0, aboveUpTo(0, 1), "the wheel-speed loop in the prediction model: gain L by which a wheel-speed reading corrects the lag's prediction of v_0"),

@@ -132,6 +132,7 @@ DenseQpSolver::DenseQpSolver(int max_n, int max_m, QpOptions opts)
       l_inv_diag_(Eigen::VectorXd::Zero(max_n_)),
       rot_c_(Eigen::VectorXd::Zero(max_n_)),
       rot_s_(Eigen::VectorXd::Zero(max_n_)),
+      x_unc_(Eigen::VectorXd::Zero(max_n_)),
       ax_(Eigen::VectorXd::Zero(max_m_)),
       row_norm_(Eigen::VectorXd::Zero(max_m_)),
       lower_(Eigen::VectorXd::Zero(max_n_ + max_m_)),
@@ -146,6 +147,7 @@ DenseQpSolver::DenseQpSolver(int max_n, int max_m, QpOptions opts)
 QpStatus DenseQpSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   factorized_ = false;
   q_ = 0;
+  preloaded_ = 0;
   m_ = 0;
   stats_ = QpStats{};
   const int n = static_cast<int>(H.rows());
@@ -469,19 +471,78 @@ QpStatus DenseQpSolver::addConstraint(int c, int sign, const Eigen::Ref<const Ei
     }
 
     if (full_step) {
-      R_.col(q).head(q) = d_.head(q);
-      R_(q, q) = d2_norm;
-      Q_.col(q).head(n) = w_.head(n) / d2_norm;
+      appendActive(c, sign, d2_norm);
       u_(q) = u_new;
-      active_[q] = c;
-      active_sign_[q] = sign;
       state_[c] = static_cast<std::int8_t>(sign);
-      ++q_;
       return QpStatus::kOptimal;
     }
     u_(drop) = 0.0;
     dropActive(drop);
   }
+}
+
+void DenseQpSolver::appendActive(int c, int sign, double d2_norm) {
+  const int q = q_;
+  R_.col(q).head(q) = d_.head(q);
+  R_(q, q) = d2_norm;
+  Q_.col(q).head(n_) = w_.head(n_) / d2_norm;
+  active_[q] = c;
+  active_sign_[q] = sign;
+  ++q_;
+}
+
+void DenseQpSolver::prepareWorkingSet(const int* c, const std::int8_t* side, int count,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  preloaded_ = 0;
+  q_ = 0;
+  if (!factorized_) return;
+  formInverse();
+  const int n = n_;
+  for (int k = 0; k < count && q_ < n; ++k) {
+    const int ck = c[k];
+    const int sign = side[k] > 0 ? 1 : -1;
+    if (ck < 0 || (ck >= n && (ck - n >= A.rows() || A.cols() != n))) continue;
+    double normal_norm = 1.0;
+    if (ck < n) {
+      loadNormal(ck, sign, A);
+    } else {
+      normal_.head(n) = sign * A.row(ck - n).transpose();
+      lowerTimes(n, normal_.data(), b_.data());
+      normal_norm = A.row(ck - n).norm();
+    }
+    const double d2_norm = project();
+    if (d2_norm <= opts_.linear_dependence_tolerance * j0_frobenius_ * normal_norm) continue;
+    appendActive(ck, sign, d2_norm);
+  }
+  preloaded_ = q_;
+  q_ = 0;
+}
+
+void DenseQpSolver::equalityMinimum(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  const int n = n_, q = q_;
+  // e = b - N' x_unc; v = R^{-T} e; u = R^{-1} v; x = x_unc + J0 Q1 v (J0' N = Q1 R).
+  x_.head(n) = x_unc_.head(n);
+  auto v = r_.head(q);
+  for (int j = 0; j < q; ++j) {
+    const int c = active_[j];
+    const int sign = active_sign_[j];
+    const double bound = sign > 0 ? lower_(c) : -upper_(c);
+    v(j) = bound - sign * constraintValue(c, A);
+  }
+  for (int i = 0; i < q; ++i) {
+    v(i) -= R_.col(i).head(i).dot(v.head(i));
+    v(i) /= R_(i, i);
+  }
+  work_.head(n).noalias() = Q_.topLeftCorner(n, q) * v;
+  upperTimes(n, work_.data(), z_.data());
+  x_.head(n) += z_.head(n);
+  auto u = u_.head(q);
+  u = v;
+  for (int i = q - 1; i >= 0; --i) {
+    u(i) /= R_(i, i);
+    u.head(i) -= u(i) * R_.col(i).head(i);
+  }
+  ax_current_ = false;
 }
 
 QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
@@ -491,6 +552,8 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
                               const Eigen::Ref<const Eigen::VectorXd>& lbA,
                               const Eigen::Ref<const Eigen::VectorXd>& ubA, const QpRowData* rows) {
   q_ = 0;
+  const int preloaded = preloaded_;
+  preloaded_ = 0;
   rows_ = nullptr;
   stats_ = QpStats{QpStatus::kOptimal, 0, 0};
   const int m = static_cast<int>(A.rows());
@@ -559,6 +622,32 @@ QpStatus DenseQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   }
   if (!unconstrainedMinimum(true)) return fail(QpStatus::kNonFinite);
   if (empty_range) return fail(QpStatus::kInfeasible);
+
+  // A preloaded working set: the minimum on it, then drops of negative multipliers until the
+  // point is dual feasible, the dual method's start.
+  bool warm = preloaded > 0 && !equality;
+  for (int j = 0; warm && j < preloaded; ++j) {
+    const int c = active_[j];
+    warm = c < n + m && kind_[c] == kInequality &&
+           std::isfinite(active_sign_[j] > 0 ? lower_(c) : upper_(c));
+  }
+  if (warm) {
+    x_unc_.head(n) = x_.head(n);
+    q_ = preloaded;
+    for (int j = 0; j < q_; ++j) state_[active_[j]] = static_cast<std::int8_t>(active_sign_[j]);
+    for (;;) {
+      equalityMinimum(A);
+      int worst = -1;
+      for (int j = 0; j < q_; ++j) {
+        if (u_(j) < 0.0 && (worst < 0 || u_(j) < u_(worst))) worst = j;
+      }
+      if (worst < 0) break;
+      if (stats_.iterations >= opts_.max_iterations) return finish(QpStatus::kIterationLimit);
+      ++stats_.iterations;
+      dropActive(worst);
+    }
+    if (!x_.head(n).allFinite()) return fail(QpStatus::kNonFinite);
+  }
 
   // Equalities first: while only equalities are active no dual step can drop anything.
   for (int c = 0; c < n + m; ++c) {

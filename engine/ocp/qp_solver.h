@@ -146,6 +146,18 @@ class DenseQpSolver {
                  const Eigen::Ref<const Eigen::VectorXd>& lbA,
                  const Eigen::Ref<const Eigen::VectorXd>& ubA, const QpRowData* rows = nullptr);
 
+  /// Preparation phase, after factorize(): a working set for the next solve() to start from,
+  /// constraints c[k] (c < n: bound c, else row c - n of this A, which that solve must be given)
+  /// at sides side[k] (+1 lower, -1 upper). Their normals are added to the factorization here
+  /// (one dependent on those before it is left out). The next solve takes the minimum with them
+  /// held as equalities, drops those whose multipliers come out negative, one at a time, and goes
+  /// on with the dual method from there: the solution to the same tolerances, for a working set
+  /// near the solution's in few iterations, with other bits than a cold start's. A solve whose
+  /// bounds leave one of them infinite, or that has equalities, starts cold. Forms J0 if it is
+  /// deferred. Allocation-free.
+  void prepareWorkingSet(const int* c, const std::int8_t* side, int count,
+                         const Eigen::Ref<const Eigen::MatrixXd>& A);
+
   /// With defer_inverse: forms J0 now, in the preparation, for a caller that knows its next
   /// solve will have a constraint to add (its bounds hold variables fixed); nothing if this
   /// factorization has it already, or there is none. Allocation-free.
@@ -201,6 +213,11 @@ class DenseQpSolver {
   int mostViolated(const Eigen::Ref<const Eigen::MatrixXd>& A, int* sign);
   // Adds constraint c at side sign, dropping constraints on the way as the dual steps demand.
   QpStatus addConstraint(int c, int sign, const Eigen::Ref<const Eigen::MatrixXd>& A);
+  // Appends the projected normal (d_, w_, ||w||) of constraint c at `sign` to Q1 and R.
+  void appendActive(int c, int sign, double d2_norm);
+  // The minimum with the q_ active constraints held as equalities, from the unconstrained
+  // minimum x_unc_: x_ and the multipliers u_.
+  void equalityMinimum(const Eigen::Ref<const Eigen::MatrixXd>& A);
   // Removes active constraint at position k: shifts R's columns, restores its triangle by Givens
   // rotations of R's rows and the same rotations of Q1's columns.
   void dropActive(int k);
@@ -216,6 +233,7 @@ class DenseQpSolver {
   bool factorized_ = false;
   bool inverse_formed_ = false;  // J0, J0t and j0_frobenius_ belong to the factorized H
   bool added_last_ = false;      // the last solve added a constraint (defer_inverse's memory)
+  int preloaded_ = 0;            // prepareWorkingSet()'s constraints, active_[0..preloaded_)
   bool ax_current_ = false;    // ax_ holds A x for the current x
   double j0_frobenius_ = 0.0;  // ||J0||_F = ||J||_F, the scale of the dependence test
 
@@ -238,6 +256,7 @@ class DenseQpSolver {
   Eigen::VectorXd l_inv_diag_;  // 1 / L(k, k), with defer_inverse
   Eigen::VectorXd rot_c_;   // cosines and sines of a drop's Givens rotations
   Eigen::VectorXd rot_s_;
+  Eigen::VectorXd x_unc_;            // the unconstrained minimum, for a preloaded working set
   Eigen::VectorXd ax_;               // A x
   Eigen::VectorXd row_norm_;         // ||a_i||_2 of the rows of A, -1 until needed
   const QpRowData* rows_ = nullptr;  // the caller's analysis of A, for the current solve

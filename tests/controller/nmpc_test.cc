@@ -260,6 +260,63 @@ TEST(Nmpc, TheRiccatiStepGivesTheDenseQpsPlansAndFallsBackWhereAConstraintIsActi
   EXPECT_EQ(allocations, 0);
 }
 
+TEST(Nmpc, AWarmStartedQpGivesTheColdPlansInFewerIterationsWithoutAllocating) {
+  // warm_start_qp: from a far start whose catch-up holds the steering rate's and the wheel
+  // speed's bounds over many nodes, every plan equal to the cold solver's to 1e-9 (the same QP
+  // solution to its tolerances, driven in the same closed loop), fewer QP iterations where
+  // several constraints stay active, and no allocation in either phase.
+  const KinematicModel model;
+  NmpcOptions o;
+  o.speed_max_mps = 1.8;  // the catch-up holds the wheel speed at its bound
+  NmpcOptions w = o;
+  w.warm_start_qp = true;
+  Nmpc cold(model, o), warm(model, w);
+  const Nmpc::Integrator F(model, 0.2, 1);
+  AugVec z = augment(StateVec(-2.0, 3.0, 0.8, 0), ParamVec(0.9, 0.8));
+  for (Nmpc* n : {&cold, &warm}) {
+    n->initialize(z, 1.5);
+    straightReferences(*n, 0);
+    n->prepare(false);
+  }
+  long cold_iterations = 0, warm_iterations = 0, allocations = 0;
+  int constrained = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Command a = cold.feedback(z, 1.5);
+    Command b;
+    {
+      test::AllocationCounter counter;
+      b = warm.feedback(z, 1.5);
+      allocations += counter.stop();
+    }
+    ASSERT_EQ(cold.stats().qp_status, ocp::QpStatus::kOptimal) << k;
+    ASSERT_EQ(warm.stats().qp_status, ocp::QpStatus::kOptimal) << k;
+    EXPECT_EQ(cold.stats().active_constraints, warm.stats().active_constraints) << k;
+    EXPECT_NEAR(a.u1_mps, b.u1_mps, 1e-9) << k;
+    EXPECT_NEAR(a.u2_radps, b.u2_radps, 1e-9) << k;
+    for (int i = 0; i < cold.horizon(); ++i) {
+      EXPECT_LT((cold.controls()[i] - warm.controls()[i]).cwiseAbs().maxCoeff(), 1e-9) << k;
+    }
+    if (cold.stats().active_constraints >= 3) {
+      ++constrained;
+      cold_iterations += cold.stats().qp_iterations;
+      warm_iterations += warm.stats().qp_iterations;
+    }
+    z = F.integrate(z, ControlVec(a.u1_mps, a.u2_radps));
+    straightReferences(cold, 0.2 * (k + 1));
+    straightReferences(warm, 0.2 * (k + 1));
+    cold.prepare(true);
+    test::AllocationCounter counter;
+    warm.prepare(true);
+    allocations += counter.stop();
+  }
+  RecordProperty("cold_iterations", std::to_string(cold_iterations));
+  RecordProperty("warm_iterations", std::to_string(warm_iterations));
+  EXPECT_GT(constrained, 5) << "the far start must hold several bounds for a while";
+  EXPECT_LT(2 * warm_iterations, cold_iterations)
+      << "cold " << cold_iterations << ", warm " << warm_iterations << " iterations";
+  EXPECT_EQ(allocations, 0);
+}
+
 TEST(Nmpc, FailedSampleAppliesTheShiftedPlanAndRepeatedFailuresStopSafely) {
   const KinematicModel model;
   NmpcOptions o;

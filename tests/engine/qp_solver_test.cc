@@ -315,6 +315,76 @@ TEST_P(RandomKktProblems, DeferringTheInverseGivesTheSameSolutions) {
   }
 }
 
+TEST_P(RandomKktProblems, AWarmStartFromAWorkingSetReachesTheSolution) {
+  // prepareWorkingSet with the cold solve's own working set, half of it, it and more, and a
+  // random set: every solve reaches the solution to the KKT tolerances, and from the solution's
+  // own working set without an iteration where no constraint is weakly active and none is an
+  // equality.
+  DenseQpSolver cold(kMaxN, kMaxM, randomSetOptions());
+  DenseQpSolver warm(kMaxN, kMaxM, randomSetOptions());
+  RandomStream pick(kSeed, std::string("qp/warm/") + testing::qpFamilyName(GetParam()));
+  long cold_iterations = 0, warm_iterations = 0;
+  for (int i = 0; i < kProblemsPerFamily; ++i) {
+    const QpProblem p = problem(i);
+    const QpStatus expected = solveProblem(cold, p);
+    ASSERT_EQ(expected, QpStatus::kOptimal) << "problem " << i;
+    const int n = p.n(), total = p.n() + p.m();
+    std::vector<int> own;
+    std::vector<std::int8_t> own_side;
+    for (int c = 0; c < total; ++c) {
+      if (cold.activeSide(c) == 0) continue;
+      own.push_back(c);
+      own_side.push_back(static_cast<std::int8_t>(cold.activeSide(c)));
+    }
+    bool equality = false;
+    for (int c = 0; c < total; ++c) {
+      const double lo = c < n ? p.lb(c) : p.lbA(c - n), hi = c < n ? p.ub(c) : p.ubA(c - n);
+      equality = equality || lo == hi;
+    }
+    for (int variant = 0; variant < 4; ++variant) {
+      std::vector<int> set;
+      std::vector<std::int8_t> side;
+      for (std::size_t k = 0; k < own.size(); ++k) {
+        if (variant == 3 || (variant == 1 && pick.uniform(0, 1) < 0.5)) continue;
+        set.push_back(own[k]);
+        side.push_back(own_side[k]);
+      }
+      if (variant >= 2) {  // constraints that are not in the solution's working set
+        for (int c = 0; c < total; ++c) {
+          if (cold.activeSide(c) != 0 || pick.uniform(0, 1) > 0.2) continue;
+          const double lo = c < n ? p.lb(c) : p.lbA(c - n), hi = c < n ? p.ub(c) : p.ubA(c - n);
+          const bool lower = std::isfinite(lo) && (!std::isfinite(hi) || pick.uniform(0, 1) < 0.5);
+          if (!lower && !std::isfinite(hi)) continue;
+          set.push_back(c);
+          side.push_back(lower ? 1 : -1);
+        }
+      }
+      ASSERT_EQ(warm.factorize(p.H), QpStatus::kOptimal);
+      warm.prepareWorkingSet(set.data(), side.data(), static_cast<int>(set.size()), p.A);
+      ASSERT_EQ(warm.solve(p.g, p.lb, p.ub, p.A, p.lbA, p.ubA), QpStatus::kOptimal)
+          << "problem " << i << ", variant " << variant << ": " << p.describe();
+      const KktResiduals k = residualsOf(warm, p);
+      EXPECT_LT(k.max(), kKktTol) << "problem " << i << ", variant " << variant << ": "
+                                  << p.describe() << kktMessage(k);
+      EXPECT_LT(relativeObjectiveError(p, warm.x(), cold.x()), kObjectiveTol)
+          << "problem " << i << ", variant " << variant;
+      const bool ties = GetParam() == QpFamily::kWeaklyActive || GetParam() == QpFamily::kMixed ||
+                        GetParam() == QpFamily::kOverdetermined ||
+                        GetParam() == QpFamily::kDependentRows ||
+                        GetParam() == QpFamily::kDuplicatedRows;
+      if (variant == 0) {
+        cold_iterations += cold.stats().iterations;
+        warm_iterations += warm.stats().iterations;
+        if (!ties && !equality) {
+          EXPECT_EQ(warm.stats().iterations, 0) << "problem " << i << ": " << p.describe();
+        }
+      }
+    }
+  }
+  std::printf("[ warm     ] %s: %ld iterations from the solutions' own working sets, %ld cold\n",
+              testing::qpFamilyName(GetParam()), warm_iterations, cold_iterations);
+}
+
 TEST_P(RandomKktProblems, SolutionsEqualTheConstructedKktPoint) {
   DenseQpSolver solver(kMaxN, kMaxM, randomSetOptions());
   double worst_x = 0.0;
@@ -1016,7 +1086,7 @@ using test::AllocationCounter;
 
 TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
   // A problem whose solve drops constraints on the way, an NMPC-like and an MHE-like one, and an
-  // infeasible one: every path of the method.
+  // infeasible one: every path of the method; and a warm start from a working set.
   DenseQpSolver finder(kMaxN, kMaxM, randomSetOptions());
   QpProblem with_drops;
   for (int i = 0;; ++i) {
@@ -1040,9 +1110,21 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
   deferred_options.defer_inverse = true;
   DenseQpSolver deferred(kMaxN, kMaxM, deferred_options);
   const QpProblem mhe_free = testing::makeMheLikeProblem(rng, 0);
+  // A warm start from the working set of a problem with drops, which it starts from.
+  DenseQpSolver warm(kMaxN, kMaxM, randomSetOptions());
+  ASSERT_EQ(solveProblem(warm, with_drops), QpStatus::kOptimal);
+  std::vector<int> set;
+  std::vector<std::int8_t> side;
+  for (int c = 0; c < with_drops.n() + with_drops.m(); ++c) {
+    if (warm.activeSide(c) == 0) continue;
+    set.push_back(c);
+    side.push_back(static_cast<std::int8_t>(warm.activeSide(c)));
+  }
+  set.push_back(0);  // and one more, which it will have to drop or leave out
+  side.push_back(static_cast<std::int8_t>(warm.activeSide(0) > 0 ? -1 : 1));
   // Warm-up: anything lazily allocated (gtest, the loader) happens here, not below.
   ASSERT_EQ(solveProblem(solver, with_drops), QpStatus::kOptimal);
-  QpStatus s[4], d[3];
+  QpStatus s[4], d[3], ws = QpStatus::kNotFactorized;
   int iterations = 0;
   long allocations = 0;
   {
@@ -1058,6 +1140,11 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
     d[0] = solveProblem(deferred, mhe_free);  // L alone, triangular solves
     d[1] = solveProblem(deferred, mhe);       // J0 formed in the solve
     d[2] = solveProblem(deferred, mhe);       // J0 formed in the factorization
+    if (warm.factorize(with_drops.H) == QpStatus::kOptimal) {
+      warm.prepareWorkingSet(set.data(), side.data(), static_cast<int>(set.size()), with_drops.A);
+      ws = warm.solve(with_drops.g, with_drops.lb, with_drops.ub, with_drops.A, with_drops.lbA,
+                      with_drops.ubA);
+    }
     allocations = counter.stop();
   }
   EXPECT_EQ(allocations, 0);
@@ -1067,6 +1154,7 @@ TEST(DenseQpSolver, FactorizeAndSolveDoNotAllocate) {
   EXPECT_EQ(s[2], QpStatus::kOptimal);
   EXPECT_EQ(s[3], QpStatus::kInfeasible);
   for (const QpStatus status : d) EXPECT_EQ(status, QpStatus::kOptimal);
+  EXPECT_EQ(ws, QpStatus::kOptimal);
   // The counter does see allocations: a control that must count one.
   {
     AllocationCounter counter;
