@@ -46,7 +46,6 @@ class KinematicModel {
   /// library's: within a few ulp of them, and four intervals at a time in the lanes of an AVX2
   /// register. The measurement function keeps the library's. Default false: the library's.
   void setPolynomialTrig(bool on) { polynomial_trig_ = on; }
-  bool polynomialTrig() const { return polynomial_trig_; }
   friend KinematicModel withPolynomialTrig(KinematicModel m, bool on) {
     m.setPolynomialTrig(on);
     return m;
