@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <type_traits>
 
 #include "engine/ocp/line_search.h"
 
@@ -16,22 +15,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // (|w| ~ 1e-8) at random and the step-norm test is never reached for tol below ~1e-8.
 constexpr double kCostRoundoff = 100.0 * std::numeric_limits<double>::epsilon();
 
-// The model with NmpcOptions::polynomial_trig applied (a model without the choice must be left
-// at the library's; the controller's factory refuses the option for it).
-template <class Model>
-Model withTrig(const Model& model, bool polynomial) {
-  if constexpr (std::is_same_v<Model, KinematicModel>) {
-    return withPolynomialTrig(model, polynomial);
-  } else {
-    (void)polynomial;
-    return model;
-  }
-}
 }  // namespace
 
 template <class Model>
 NmpcT<Model>::NmpcT(const Model& model, const NmpcOptions& options)
-    : model_(withTrig(model, options.polynomial_trig)),
+    : model_(withPolynomialTrig(model, options.polynomial_trig)),
       options_(options),
       N_(options.horizon),
       integrator_(model_, options.sample_period_s, options.integrator_steps),

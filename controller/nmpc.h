@@ -67,13 +67,15 @@ struct NmpcOptions {
   /// catch-up at a run's start holds up to about 60 of them and takes up to 159 iterations.
   int max_qp_iterations = 400;
   int max_failures = 15;  ///< failed samples in a row before the safe stop [-]
+  // The next three are false here, the paper's route for a caller of the library; a scenario
+  // turns all three on by default (nmpc.riccati_step, nmpc.polynomial_trig, nmpc.warm_start_qp).
   /// The step by the Riccati recursion (engine/ocp/riccati.h) while no constraint but the
   /// slack's bound is active, the dense QP where one is (docs/design.md, section 6); false: the
   /// dense QP every sample, full condensing as the paper's.
   bool riccati_step = false;
   /// The prediction model's motion takes engine/poly_trig.h's sines, cosines and tangents,
-  /// four intervals at a time (KinematicModel::setPolynomialTrig; the kinematic model only):
-  /// a shorter preparation, other bits.
+  /// four intervals at a time on the kinematic model (KinematicModel::setPolynomialTrig), one
+  /// at a time on the wheel-lag model: a shorter preparation, other bits.
   bool polynomial_trig = false;
   /// The dense QP's solve starts from the last dense solve's working set, added to the
   /// factorization in the preparation (ocp::DenseQpSolver::prepareWorkingSet), where that held

@@ -190,9 +190,9 @@ ControllerComponent nmpcComponent() {
     real("nmpc.soft_penalty", "1/rad", 1000.0, closed(0, 1e9), "exact-penalty weight on the steering-angle slack"),
     real("nmpc.levenberg_marquardt", "", 0.0, closed(0, 1e6), "Levenberg-Marquardt term added to the Gauss-Newton Hessian's diagonal"),
     integer("nmpc.max_qp_iterations", 400, closed(1, 10000), "iteration limit of the QP solver in one sample (at N = 30 a run's start takes up to 121-159)"),
-    flag("nmpc.riccati_step", false, "the step by a Riccati recursion while no constraint but the steering slack's bound is active, the dense QP (full condensing) where one is; false = the dense QP every sample, as the paper"),
-    flag("nmpc.polynomial_trig", false, "the prediction model's motion takes the project's own sine, cosine and tangent polynomials (within 2 ulp of the library's), four intervals of the horizon at a time: a shorter preparation, other bits; the kinematic model only (nmpc.wheel_lag_s = 0); false = the C library's"),
-    flag("nmpc.warm_start_qp", false, "the dense QP's solve starts from the last sample's working set, added to the factorization in the preparation: a run's catch-up on its speed and steering-rate bounds then takes a few iterations instead of one per active bound; the same solutions to the QP's tolerances, other bits; false = every solve from the unconstrained minimum, as the paper's"),
+    flag("nmpc.riccati_step", true, "the step by a Riccati recursion while no constraint but the steering slack's bound is active, the dense QP (full condensing) where one is; false = the dense QP every sample, as the paper"),
+    flag("nmpc.polynomial_trig", true, "the prediction model's motion takes the project's own sine, cosine and tangent polynomials (within 2 ulp of the library's), four intervals of the horizon at a time on the kinematic model: a shorter preparation, other bits; false = the C library's"),
+    flag("nmpc.warm_start_qp", true, "the dense QP's solve starts from the last sample's working set, added to the factorization in the preparation: a run's catch-up on its speed and steering-rate bounds then takes a few iterations instead of one per active bound; the same solutions to the QP's tolerances, other bits; false = every solve from the unconstrained minimum, as the paper's"),
     real("nmpc.lateral_integral_gain_1ps", "1/s", 0.0, closed(0, 10), "offset-free tracking: gain k_i of the estimated lateral offset's integral that shifts the references sideways; 0 = off (the paper's)"),
     real("nmpc.lateral_integral_max_m", "m", 0.3, closed(0, 5), "offset-free tracking: bound of the references' sideways shift"),
     real("nmpc.wheel_observer_gain", "", 1.0, aboveUpTo(0, 1), "the wheel-speed loop in the prediction model: gain L by which a wheel-speed reading corrects the lag's prediction of v_0"),
@@ -211,11 +211,6 @@ ControllerComponent nmpcComponent() {
     integral.max_shift_m = sc.getDouble("nmpc.lateral_integral_max_m");
     const double lag_s = sc.getDouble("nmpc.wheel_lag_s");
     if (lag_s > 0.0) {
-      if (sc.getBool("nmpc.polynomial_trig")) {
-        throw ScenarioError("scenario", "nmpc.polynomial_trig",
-                            "nmpc.polynomial_trig applies to the kinematic prediction model only, "
-                            "found it with nmpc.wheel_lag_s = " + sc.text("nmpc.wheel_lag_s"));
-      }
       return std::make_unique<NmpcControllerT<WheelLagModel>>(
           WheelLagModel(ctx.model.wheelbase_m(), lag_s), nmpcOptionsFrom(sc), ctx.reference,
           ctx.fixed_params, integral, sc.getDouble("nmpc.wheel_observer_gain"));

@@ -15,6 +15,7 @@
 
 #include <cmath>
 
+#include "engine/poly_trig.h"
 #include "engine/types.h"
 
 namespace ft {
@@ -42,6 +43,15 @@ class WheelLagModel {
 
   double lag_s() const { return 1.0 / inv_tau_; }
 
+  /// With true, the motion takes its sines, cosines and tangents from engine/poly_trig.h's
+  /// polynomials instead of the library's (as KinematicModel::setPolynomialTrig, one interval at
+  /// a time). Default false: the library's.
+  void setPolynomialTrig(bool on) { polynomial_trig_ = on; }
+  friend WheelLagModel withPolynomialTrig(WheelLagModel m, bool on) {
+    m.setPolynomialTrig(on);
+    return m;
+  }
+
   /// The state from the paper model's x, the delivered wheel speed and p.
   static Vz state(const StateVec& x, double v_mps, const ParamVec& p) {
     Vz z;
@@ -53,10 +63,11 @@ class WheelLagModel {
 
   Vz f(const Vz& z, const ControlVec& u) const {
     const double v = z(LagIx::kappa) * z(LagIx::v);
+    double cb, sb, t;
+    motionTrig(z(Ix::beta), z(LagIx::mu) * z(Ix::delta), cb, sb, t);
     Vz zdot;
-    zdot << v * std::cos(z(Ix::beta)), v * std::sin(z(Ix::beta)),
-        v * std::tan(z(LagIx::mu) * z(Ix::delta)) * inv_l_, u(Ix::u2),
-        (u(Ix::u1) - z(LagIx::v)) * inv_tau_, 0.0, 0.0;
+    zdot << v * cb, v * sb, v * t * inv_l_, u(Ix::u2), (u(Ix::u1) - z(LagIx::v)) * inv_tau_, 0.0,
+        0.0;
     return zdot;
   }
 
@@ -64,8 +75,8 @@ class WheelLagModel {
   void fWithSensitivity(const Vz& z, const ControlVec& u, const Ms& S, Vz& zdot, Ms& K) const {
     const double kappa = z(LagIx::kappa), mu = z(LagIx::mu), delta = z(Ix::delta);
     const double w = z(LagIx::v);
-    const double cb = std::cos(z(Ix::beta)), sb = std::sin(z(Ix::beta));
-    const double t = std::tan(mu * delta);
+    double cb, sb, t;
+    motionTrig(z(Ix::beta), mu * delta, cb, sb, t);
     const double sec2 = 1.0 + t * t;
     const double v = kappa * w;
     zdot << v * cb, v * sb, v * t * inv_l_, u(Ix::u2), (u(Ix::u1) - w) * inv_tau_, 0.0, 0.0;
@@ -86,8 +97,21 @@ class WheelLagModel {
   }
 
  private:
+  // cos(beta), sin(beta) and tan(arg): the library's, or engine/poly_trig.h's.
+  void motionTrig(double beta, double arg, double& cb, double& sb, double& t) const {
+    if (polynomial_trig_) {
+      trig::sinCos(beta, sb, cb);
+      t = trig::tan(arg);
+      return;
+    }
+    cb = std::cos(beta);
+    sb = std::sin(beta);
+    t = std::tan(arg);
+  }
+
   double inv_l_;
   double inv_tau_;
+  bool polynomial_trig_ = false;
 };
 
 /// The delivered wheel speed v at the sample instants, for the NMPC's v_0: the wheel-speed sensor

@@ -98,7 +98,8 @@ struct MheOptions {
   /// defer_inverse): a shorter preparation for a longer estimation phase.
   bool defer_inverse = false;
   /// The model's motion takes engine/poly_trig.h's sines, cosines and tangents, four intervals
-  /// at a time (KinematicModel::setPolynomialTrig): a shorter preparation, other bits.
+  /// at a time (KinematicModel::setPolynomialTrig): a shorter preparation, other bits. False
+  /// here, the library's; a scenario turns it on by default (mhe.polynomial_trig).
   bool polynomial_trig = false;
   StartupOptions startup;      ///< used by MheEstimator, not by the solver
 };

@@ -158,7 +158,7 @@ EstimatorComponent mheComponent() {
     real("mhe.mu_heuristic_factor", "", 10.0, closed(1, 1000), "factor on μ's arrival weight when fewer than two steering readings exceed 10 deg (Sec. 6)"),
     integer("mhe.max_qp_iterations", 50, closed(1, 10000), "iteration limit of the MHE's QP solver in one sample"),
     flag("mhe.defer_inverse", false, "the QP's preparation factorizes H without inverting its factor, the estimation takes the unconstrained minimum by triangular solves and inverts only where a bound is to be added: a shorter preparation for a longer estimation; false = the inverse in every preparation"),
-    flag("mhe.polynomial_trig", false, "the model's motion takes the project's own sine, cosine and tangent polynomials (within 2 ulp of the library's), four intervals of the window at a time: a shorter preparation, other bits; false = the C library's"),
+    flag("mhe.polynomial_trig", true, "the model's motion takes the project's own sine, cosine and tangent polynomials (within 2 ulp of the library's), four intervals of the window at a time: a shorter preparation, other bits; false = the C library's"),
   };
   // clang-format on
   for (KeySpec& k : terrainCompensationKeys()) c.keys.push_back(std::move(k));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -25,9 +26,11 @@ Vz sampleState() {
 }
 
 // The structured sensitivity product is J_f_z S + [0 J_f_u]: the RK4 map's A and B agree with
-// central differences of the map itself in every entry.
-TEST(WheelLagModel, TheSensitivitiesAreThoseOfTheDiscreteMap) {
-  const WheelLagModel model(1.4, 0.6);
+// central differences of the map itself in every entry, with either trigonometry.
+class WheelLagTrig : public ::testing::TestWithParam<bool> {};
+
+TEST_P(WheelLagTrig, TheSensitivitiesAreThoseOfTheDiscreteMap) {
+  const WheelLagModel model = withPolynomialTrig(WheelLagModel(1.4, 0.6), GetParam());
   const LagIntegrator F(model, 0.2, 2);
   const Vz z = sampleState();
   const ControlVec u(1.6, 0.2);
@@ -53,6 +56,32 @@ TEST(WheelLagModel, TheSensitivitiesAreThoseOfTheDiscreteMap) {
   // The wheel speed reaches toward the command by 1 - exp(-Ts / tau) (RK4's error aside).
   const double a = std::exp(-0.2 / 0.6);
   EXPECT_NEAR(z_next(LagIx::v), u(Ix::u1) + (z(LagIx::v) - u(Ix::u1)) * a, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(LibraryAndPolynomials, WheelLagTrig, ::testing::Bool());
+
+// The polynomials' motion is the library's to rounding, and it is not the library's bits: the
+// option switches the trigonometry, not only a flag.
+TEST(WheelLagModel, ThePolynomialTrigonometryGivesTheLibrarysMotionToRounding) {
+  const WheelLagModel library(1.4, 0.6);
+  const WheelLagModel poly = withPolynomialTrig(library, true);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> heading(-40.0, 40.0), steer(-0.6, 0.6);
+  int differing = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Vz z = sampleState();
+    z(Ix::beta) = heading(rng);
+    z(Ix::delta) = steer(rng);
+    const ControlVec u(1.6, 0.2);
+    const Vz a = library.f(z, u), b = poly.f(z, u);
+    for (int r = 0; r < 7; ++r) {
+      EXPECT_NEAR(a(r), b(r),
+                  8 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(a(r))))
+          << "row " << r << ", beta " << z(Ix::beta);
+    }
+    differing += a != b;
+  }
+  EXPECT_GT(differing, 0);
 }
 
 // With a lag far below the sample period the delivered wheel speed is the command, and the
