@@ -64,7 +64,7 @@ class WheelLagModel {
   Vz f(const Vz& z, const ControlVec& u) const {
     const double v = z(LagIx::kappa) * z(LagIx::v);
     double cb, sb, t;
-    motionTrig(z(Ix::beta), z(LagIx::mu) * z(Ix::delta), cb, sb, t);
+    trig::motionTrig(polynomial_trig_, z(Ix::beta), z(LagIx::mu) * z(Ix::delta), cb, sb, t);
     Vz zdot;
     zdot << v * cb, v * sb, v * t * inv_l_, u(Ix::u2), (u(Ix::u1) - z(LagIx::v)) * inv_tau_, 0.0,
         0.0;
@@ -76,7 +76,7 @@ class WheelLagModel {
     const double kappa = z(LagIx::kappa), mu = z(LagIx::mu), delta = z(Ix::delta);
     const double w = z(LagIx::v);
     double cb, sb, t;
-    motionTrig(z(Ix::beta), mu * delta, cb, sb, t);
+    trig::motionTrig(polynomial_trig_, z(Ix::beta), mu * delta, cb, sb, t);
     const double sec2 = 1.0 + t * t;
     const double v = kappa * w;
     zdot << v * cb, v * sb, v * t * inv_l_, u(Ix::u2), (u(Ix::u1) - w) * inv_tau_, 0.0, 0.0;
@@ -97,18 +97,6 @@ class WheelLagModel {
   }
 
  private:
-  // cos(beta), sin(beta) and tan(arg): the library's, or engine/poly_trig.h's.
-  void motionTrig(double beta, double arg, double& cb, double& sb, double& t) const {
-    if (polynomial_trig_) {
-      trig::sinCos(beta, sb, cb);
-      t = trig::tan(arg);
-      return;
-    }
-    cb = std::cos(beta);
-    sb = std::sin(beta);
-    t = std::tan(arg);
-  }
-
   double inv_l_;
   double inv_tau_;
   bool polynomial_trig_ = false;

@@ -70,6 +70,27 @@ inline double tan(double x) {
   return s / c;
 }
 
+/// The polynomials' cos(beta), sin(beta) and tan(arg), out of line: inlined, they slow the
+/// library's route through the vehicle models' one-interval kernels by a quarter.
+[[gnu::noinline]] inline void polynomialMotionTrig(double beta, double arg, double& cb, double& sb,
+                                                   double& t) {
+  sinCos(beta, sb, cb);
+  t = tan(arg);
+}
+
+/// cos(beta), sin(beta) and tan(arg) of a vehicle model's motion (Eq. 1): the C library's, or
+/// with `polynomial` this file's.
+inline void motionTrig(bool polynomial, double beta, double arg, double& cb, double& sb,
+                       double& t) {
+  if (polynomial) {
+    polynomialMotionTrig(beta, arg, cb, sb, t);
+    return;
+  }
+  cb = std::cos(beta);
+  sb = std::sin(beta);
+  t = std::tan(arg);
+}
+
 #if FT_AVX2_KERNELS
 FT_BEGIN_AVX2_TARGET
 inline __m256d floorOf(__m256d v) {

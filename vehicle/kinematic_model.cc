@@ -9,38 +9,13 @@
 
 namespace ft {
 
-namespace {
-
-// The polynomials' cos(beta), sin(beta) and tan(arg), out of line: inlined, they slow the
-// library's route through the one-interval kernels by a quarter.
-[[gnu::noinline]] void polynomialMotionTrig(double beta, double arg, double& cb, double& sb,
-                                            double& t) {
-  trig::sinCos(beta, sb, cb);
-  t = trig::tan(arg);
-}
-
-// cos(beta), sin(beta) and tan(arg) of Eq. 1: the library's, or with `polynomial`
-// engine/poly_trig.h's.
-inline void motionTrig(bool polynomial, double beta, double arg, double& cb, double& sb,
-                       double& t) {
-  if (polynomial) {
-    polynomialMotionTrig(beta, arg, cb, sb, t);
-    return;
-  }
-  cb = std::cos(beta);
-  sb = std::sin(beta);
-  t = std::tan(arg);
-}
-
-}  // namespace
-
 KinematicModel::KinematicModel(double wheelbase_m, double antenna_offset_m)
     : wheelbase_m_(wheelbase_m), antenna_offset_m_(antenna_offset_m) {}
 
 AugVec KinematicModel::f(const AugVec& z, const ControlVec& u) const {
   const double v = z(Ix::kappa) * u(Ix::u1);
   double cb, sb, t;
-  motionTrig(polynomial_trig_, z(Ix::beta), z(Ix::mu) * z(Ix::delta), cb, sb, t);
+  trig::motionTrig(polynomial_trig_, z(Ix::beta), z(Ix::mu) * z(Ix::delta), cb, sb, t);
   AugVec zdot;
   zdot << v * cb, v * sb, v * t / wheelbase_m_, u(Ix::u2), 0.0, 0.0;
   return zdot;
@@ -51,7 +26,7 @@ void KinematicModel::fWithJacobians(const AugVec& z, const ControlVec& u, AugVec
   const double kappa = z(Ix::kappa), mu = z(Ix::mu), delta = z(Ix::delta);
   const double u1 = u(Ix::u1);
   double cb, sb, t;
-  motionTrig(polynomial_trig_, z(Ix::beta), mu * delta, cb, sb, t);
+  trig::motionTrig(polynomial_trig_, z(Ix::beta), mu * delta, cb, sb, t);
   const double sec2 = 1.0 + t * t;
   const double inv_l = 1.0 / wheelbase_m_;
   const double v = kappa * u1;
@@ -83,7 +58,7 @@ void sensitivityProduct(bool polynomial, double inv_l, const AugVec& z, const Co
   const double kappa = z(Ix::kappa), mu = z(Ix::mu), delta = z(Ix::delta);
   const double u1 = u(Ix::u1);
   double cb, sb, t;
-  motionTrig(polynomial, z(Ix::beta), mu * delta, cb, sb, t);
+  trig::motionTrig(polynomial, z(Ix::beta), mu * delta, cb, sb, t);
   const double sec2 = 1.0 + t * t;
   const double v = kappa * u1;
   zdot << v * cb, v * sb, v * t * inv_l, u(Ix::u2), 0.0, 0.0;
@@ -135,7 +110,7 @@ inline void stage(double inv_l, const double* z, const ControlVec& u,
   const double kappa = z[Ix::kappa], mu = z[Ix::mu], delta = z[Ix::delta];
   const double u1 = u(Ix::u1);
   double cb, sb, t;
-  motionTrig(kPolynomial, z[Ix::beta], mu * delta, cb, sb, t);
+  trig::motionTrig(kPolynomial, z[Ix::beta], mu * delta, cb, sb, t);
   const double sec2 = 1.0 + t * t;
   const double v = kappa * u1;
   zdot[Ix::x] = v * cb;
