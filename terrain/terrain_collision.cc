@@ -68,17 +68,21 @@ TerrainCollision::TerrainCollision(const Terrain& terrain, const TerrainCollisio
   }
   block_cols_ = std::max(1, (cols_ - 1 + kBlock - 1) / kBlock);
   block_rows_ = std::max(1, (rows_ - 1 + kBlock - 1) / kBlock);
+  slope_ = terrain.options().slope;
+  side_slope_ = terrain.options().side_slope;
   block_max_.assign(static_cast<std::size_t>(block_cols_) * block_rows_,
-                    -std::numeric_limits<float>::infinity());
+                    -std::numeric_limits<double>::infinity());
   for (int j = 0; j < rows_; ++j) {
     for (int i = 0; i < cols_; ++i) {
-      const float h = heights_[static_cast<std::size_t>(j) * cols_ + i];
+      const double h =
+          static_cast<double>(heights_[static_cast<std::size_t>(j) * cols_ + i]) -
+          planeHeight(terrain.x0_m() + i * spacing_m_, terrain.y0_m() + j * spacing_m_);
       // A vertex on a block edge belongs to the blocks on both sides of it.
       for (int bj = std::max(0, (j - 1) / kBlock); bj <= std::min(block_rows_ - 1, j / kBlock);
            ++bj) {
         for (int bi = std::max(0, (i - 1) / kBlock); bi <= std::min(block_cols_ - 1, i / kBlock);
              ++bi) {
-          float& m = block_max_[static_cast<std::size_t>(bj) * block_cols_ + bi];
+          double& m = block_max_[static_cast<std::size_t>(bj) * block_cols_ + bi];
           m = std::max(m, h);
         }
       }
@@ -122,7 +126,8 @@ TerrainCollision::TerrainCollision(const Terrain& terrain, const TerrainCollisio
 
 TerrainCollision::~TerrainCollision() = default;
 
-double TerrainCollision::maxHeightOver(double x_lo, double y_lo, double x_hi, double y_hi) const {
+double TerrainCollision::maxHeightAbovePlaneOver(double x_lo, double y_lo, double x_hi,
+                                                 double y_hi) const {
   const double inv = 1.0 / spacing_m_;
   // The vertices of the grid cells the rectangle touches: the shape over the rectangle is made of
   // these cells' triangles, so it lies below their highest vertex.
@@ -140,13 +145,13 @@ double TerrainCollision::maxHeightOver(double x_lo, double y_lo, double x_hi, do
             bi1 = std::min(i1 / kBlock, block_cols_ - 1);
   const int bj0 = std::min(j0 / kBlock, block_rows_ - 1),
             bj1 = std::min(j1 / kBlock, block_rows_ - 1);
-  float m = -std::numeric_limits<float>::infinity();
+  double m = -std::numeric_limits<double>::infinity();
   for (int bj = bj0; bj <= bj1; ++bj) {
     for (int bi = bi0; bi <= bi1; ++bi) {
       m = std::max(m, block_max_[static_cast<std::size_t>(bj) * block_cols_ + bi]);
     }
   }
-  return static_cast<double>(m);
+  return m;
 }
 
 }  // namespace ft

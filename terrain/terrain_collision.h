@@ -44,11 +44,18 @@ class TerrainCollision {
   double spacing_m() const { return spacing_m_; }
   EdgeHandling edges() const { return edges_; }
 
-  /// Highest point of the collision shape over the W rectangle [x_lo, x_hi] x [y_lo, y_hi] [m],
-  /// conservative: the maximum over whole blocks of the grid that hold the vertices of every cell
-  /// the rectangle touches; -infinity where the rectangle misses the grid. A body whose lowest
-  /// point is above it cannot touch the ground. A few dozen lookups, no allocation.
-  double maxHeightOver(double x_lo, double y_lo, double x_hi, double y_hi) const;
+  /// The field's uniform slope as a plane through grid vertex (0, 0): the height
+  /// slope (x - x0) + side_slope (y - y0) [m] at W (x, y); 0 on a level field.
+  double planeHeight(double x, double y) const {
+    return slope_ * (x - terrain_.x0_m()) + side_slope_ * (y - terrain_.y0_m());
+  }
+  /// Highest point of the collision shape above planeHeight() over the W rectangle
+  /// [x_lo, x_hi] x [y_lo, y_hi] [m], conservative: the maximum over whole blocks of the grid
+  /// that hold the vertices of every cell the rectangle touches; -infinity where the rectangle
+  /// misses the grid. Height above a plane is linear on a body as on each of the shape's
+  /// triangles, so a body whose every corner lies higher above the plane than this cannot touch
+  /// the ground, on a slope as on the level. A few dozen lookups, no allocation.
+  double maxHeightAbovePlaneOver(double x_lo, double y_lo, double x_hi, double y_hi) const;
 
  private:
   const Terrain& terrain_;
@@ -56,10 +63,11 @@ class TerrainCollision {
   std::vector<float> heights_;
   int cols_ = 0, rows_ = 0;
   double spacing_m_ = 0.0;
-  // Maximum height of each block of kBlock x kBlock grid cells (vertices on block edges count in
-  // both blocks), for maxHeightOver().
+  double slope_ = 0.0, side_slope_ = 0.0;
+  // Maximum height above the plane of each block of kBlock x kBlock grid cells (vertices on
+  // block edges count in both blocks), for maxHeightAbovePlaneOver().
   static constexpr int kBlock = 2;
-  std::vector<float> block_max_;
+  std::vector<double> block_max_;
   int block_cols_ = 0, block_rows_ = 0;
   std::unique_ptr<btHeightfieldTerrainShape> shape_;
   std::unique_ptr<btTriangleInfoMap> info_map_;

@@ -18,3 +18,7 @@ add_library(ft_vehicle
   wheel.cc
 )
 target_link_libraries(ft_vehicle PUBLIC ft_engine ft_terrain)
+# The chassis' free step repeats the sums of Bullet's world step in Bullet's own inline vector
+# code; contracted into fused multiply-adds (the native flavour) they would round otherwise than
+# the library, which is built without them, so this file is compiled without contraction.
+set_source_files_properties(bullet_chassis.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

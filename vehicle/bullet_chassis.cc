@@ -86,6 +86,12 @@ void BulletChassis::addBody(const ChassisBox& box, const ChassisMass& mass,
   body_->setActivationState(DISABLE_DEACTIVATION);  // a sleeping body ignores applied forces
   body_->setSleepingThresholds(0.0f, 0.0f);
   world_->addRigidBody(body_.get());
+  // The free step does what the world's step does to this body and no other: no damping, no
+  // continuous collision detection, the gyroscopic term only in its implicit body-frame form.
+  free_step_valid_ = body_->getFlags() == BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY &&
+                     body_->getLinearDamping() == 0.0f && body_->getAngularDamping() == 0.0f &&
+                     body_->getCcdMotionThreshold() == 0.0f;
+  free_steps_ = free_step_valid_;
 }
 
 void BulletChassis::warmUp() {
@@ -131,25 +137,71 @@ void BulletChassis::advance(const Eigen::Vector3d& force_W, const Eigen::Vector3
                             double dt_s) {
   body_->applyCentralForce(toBt(force_W));
   body_->applyTorque(toBt(torque_W));
-  dispatcher_->setChassisNearGround(nearGround(dt_s));
-  world_->stepSimulation(static_cast<btScalar>(dt_s), 0);
+  const bool near = nearGround(dt_s);
+  if (free_steps_ && !near && !holdsContact()) {
+    freeStep(static_cast<btScalar>(dt_s));
+    ++steps_.free;
+  } else {
+    dispatcher_->setChassisNearGround(near);
+    world_->stepSimulation(static_cast<btScalar>(dt_s), 0);
+    ++steps_.world;
+  }
   readState();
+}
+
+bool BulletChassis::holdsContact() const {
+  // A manifold keeps its points while the gate is shut, and the solver acts on them. The gate's
+  // margin for the fall speed lets the narrowphase drop them before it shuts; this covers a body
+  // that leaves the ground faster than that.
+  for (int i = 0; i < dispatcher_->getNumManifolds(); ++i) {
+    if (dispatcher_->getManifoldByIndexInternal(i)->getNumContacts() > 0) return true;
+  }
+  return false;
+}
+
+void BulletChassis::freeStep(btScalar dt) {
+  // btDiscreteDynamicsWorld::stepSimulation(dt, 0) on a lone body with nothing to collide with
+  // and no constraint is Bullet's own body integration between the calls below, in this order
+  // and with these sums, so the free step leaves the body with the same bits
+  // (BulletChassis.TheFreeStepGivesTheBitsOfTheWorldsStep). What it leaves out does not touch the
+  // body: the bounding box and the broadphase (updated again on the next whole step), the
+  // prediction's pose (used only by continuous collision detection, and overwritten below), the
+  // islands, and the solver's set-up and iterations over no constraint.
+  btRigidBody& body = *body_;
+  body.applyGravity();
+  // The world's prediction then damps the velocities, here by zero: a product by pow(1, dt),
+  // which is exactly 1, so it is left out.
+  // The solver: each body's external impulses and the implicit gyroscopic one, then the
+  // write-back of its velocities, to which it first adds the constraints' (zero) deltas.
+  const btVector3 no_delta(0.0f, 0.0f, 0.0f);
+  const btVector3 force_impulse = body.getTotalForce() * body.getInvMass() * dt;
+  btVector3 torque_impulse = body.getTotalTorque() * body.getInvInertiaTensorWorld() * dt;
+  torque_impulse += body.computeGyroscopicImpulseImplicit_Body(dt);
+  body.setLinearVelocity((body.getLinearVelocity() + no_delta) + force_impulse);
+  body.setAngularVelocity((body.getAngularVelocity() + no_delta) + torque_impulse);
+  // The integration of the pose, and the end of the step.
+  body.setHitFraction(1.0f);
+  btTransform next;
+  body.predictIntegratedTransform(dt, next);
+  body.proceedToTransform(next);
+  body.clearForces();
 }
 
 bool BulletChassis::nearGround(double dt_s) const {
   // Bullet's narrowphase runs while the box's lowest corner is within the gate of the highest
-  // ground under the box (0.06 m at 1 kHz); the gate is taken afresh before every step.
+  // ground under the box (0.06 m at 1 kHz), heights taken above the field's slope, so that the
+  // gate is as tight on a slope as on the level; it is taken afresh before every step.
   const double gate_m = kContactGate_m + kMaxFallSpeed_mps * dt_s;
   double z_min = 1e300, x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
   for (const Eigen::Vector3d& c : p_B_corner_) {
     const Eigen::Vector3d p = state_.p_W + state_.R_WB * c;
-    z_min = std::min(z_min, p.z());
+    z_min = std::min(z_min, p.z() - ground_->planeHeight(p.x(), p.y()));
     x_lo = std::min(x_lo, p.x());
     x_hi = std::max(x_hi, p.x());
     y_lo = std::min(y_lo, p.y());
     y_hi = std::max(y_hi, p.y());
   }
-  return !(z_min - ground_->maxHeightOver(x_lo, y_lo, x_hi, y_hi) > gate_m);
+  return !(z_min - ground_->maxHeightAbovePlaneOver(x_lo, y_lo, x_hi, y_hi) > gate_m);
 }
 
 double BulletChassis::clearance_m() const {

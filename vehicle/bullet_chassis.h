@@ -73,6 +73,17 @@ class BulletChassis {
   /// Bullet by dt_s.
   void advance(const Eigen::Vector3d& force_W, const Eigen::Vector3d& torque_W, double dt_s);
   const ChassisState& state() const { return state_; }
+
+  /// Steps taken by each route: the world's whole step (collision detection, islands, the
+  /// constraint solver) and the free step, the same bits without them, taken while the box is
+  /// clear of the ground and holds no contact point.
+  struct StepCounts {
+    long world = 0;
+    long free = 0;
+  };
+  const StepCounts& stepCounts() const { return steps_; }
+  /// With false every tick takes the world's whole step (for the tests that compare the two).
+  void setFreeSteps(bool enabled) { free_steps_ = enabled && free_step_valid_; }
   /// Lowest corner of the box's underside above the terrain below it [m] (< 0: in the ground).
   double clearance_m() const;
 
@@ -87,6 +98,8 @@ class BulletChassis {
   void readState();
   void warmUp();
   bool nearGround(double dt_s) const;
+  bool holdsContact() const;
+  void freeStep(btScalar dt);
 
   const Terrain& terrain_;
   Eigen::Vector3d origin_W_;
@@ -101,6 +114,9 @@ class BulletChassis {
   std::unique_ptr<btConvexHullShape> shape_;
   std::unique_ptr<btRigidBody> body_;
   ChassisState state_;
+  StepCounts steps_;
+  bool free_step_valid_ = false;  // the body is one that the free step integrates as Bullet does
+  bool free_steps_ = false;
 };
 
 }  // namespace ft

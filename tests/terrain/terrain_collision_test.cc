@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace ft {
@@ -145,11 +146,17 @@ TEST(TerrainCollisionTest, BoxSlidesOverFlatGridWithoutCatchingOnEdges) {
   world.removeCollisionObject(ground.object());
 }
 
-// The chassis' narrowphase gate relies on maxHeightOver() never being below the shape over the
-// rectangle: checked against a brute-force maximum over the strided grid vertices, on random
-// rectangles in, across and off the field; and it is not loose by more than its blocks.
-TEST(TerrainCollisionTest, MaxHeightOverBoundsTheShapeFromAboveAndStaysTight) {
-  const Terrain terrain(smallField());
+// The chassis' narrowphase gate relies on maxHeightAbovePlaneOver() never being below the
+// shape's height above the field's plane over the rectangle: checked against a brute-force
+// maximum over the strided grid vertices, on random rectangles in, across and off the field, on
+// a level field and on one sloped both ways; and it is not loose by more than its blocks.
+class MaxHeightAbovePlane : public ::testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(MaxHeightAbovePlane, BoundsTheShapeFromAboveAndStaysTight) {
+  TerrainOptions to = smallField();
+  to.slope = GetParam().first;
+  to.side_slope = GetParam().second;
+  const Terrain terrain(to);
   TerrainCollisionOptions o;
   o.stride = 4;
   const TerrainCollision ground(terrain, o);
@@ -166,7 +173,7 @@ TEST(TerrainCollisionTest, MaxHeightOverBoundsTheShapeFromAboveAndStaysTight) {
         if (x < x_lo - grow || x > x_hi + grow) continue;
         const std::size_t k =
             static_cast<std::size_t>(j * o.stride) * terrain.cols() + i * o.stride;
-        m = std::max(m, static_cast<double>(fine[k]));
+        m = std::max(m, static_cast<double>(fine[k]) - ground.planeHeight(x, y));
       }
     }
     return m;
@@ -181,7 +188,7 @@ TEST(TerrainCollisionTest, MaxHeightOverBoundsTheShapeFromAboveAndStaysTight) {
   for (int n = 0; n < 2000; ++n) {
     const double x_lo = ux(rng), y_lo = uy(rng);
     const double x_hi = x_lo + size(rng), y_hi = y_lo + size(rng);
-    const double got = ground.maxHeightOver(x_lo, y_lo, x_hi, y_hi);
+    const double got = ground.maxHeightAbovePlaneOver(x_lo, y_lo, x_hi, y_hi);
     // Every vertex of a cell that the rectangle touches lies within one spacing of it, so where
     // no vertex does, the rectangle misses the grid.
     const double lower = brute(x_lo, y_lo, x_hi, y_hi, sp);
@@ -195,6 +202,24 @@ TEST(TerrainCollisionTest, MaxHeightOverBoundsTheShapeFromAboveAndStaysTight) {
     EXPECT_LE(got, brute(x_lo, y_lo, x_hi, y_hi, 3.0 * sp + 1e-9)) << "rectangle " << n;
   }
   EXPECT_GT(inside, 1000);  // most rectangles meet the grid (1457 with this seed)
+}
+
+INSTANTIATE_TEST_SUITE_P(LevelAndSloped, MaxHeightAbovePlane,
+                         ::testing::Values(std::make_pair(0.0, 0.0), std::make_pair(0.12, -0.08)));
+
+// On a slope the bound above the plane is as tight as on the level: over a tractor-sized
+// rectangle it exceeds the shape's highest point above the plane by about the bumps alone, where
+// the absolute maximum of the heights would carry the slope's rise across the rectangle.
+TEST(TerrainCollisionTest, TheBoundAboveThePlaneLeavesTheSlopesRiseOut) {
+  TerrainOptions to = smallField();
+  to.slope = 0.12;
+  const Terrain terrain(to);
+  const TerrainCollision ground(terrain, TerrainCollisionOptions{});
+  const double x = terrain.x0_m() + 8.0, y = terrain.y0_m() + 6.0;
+  const double above = ground.maxHeightAbovePlaneOver(x, y, x + 3.0, y + 2.0);
+  // The rise of the plane across the rectangle is 0.36 m; the bumps' RMS is a few centimetres.
+  EXPECT_LT(above - (terrain.height(x, y) - ground.planeHeight(x, y)), 0.2);
+  EXPECT_GT(ground.planeHeight(x + 3.0, y) - ground.planeHeight(x, y), 0.35);
 }
 
 }  // namespace
