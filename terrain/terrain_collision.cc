@@ -68,8 +68,6 @@ TerrainCollision::TerrainCollision(const Terrain& terrain, const TerrainCollisio
   }
   block_cols_ = std::max(1, (cols_ - 1 + kBlock - 1) / kBlock);
   block_rows_ = std::max(1, (rows_ - 1 + kBlock - 1) / kBlock);
-  slope_ = terrain.options().slope;
-  side_slope_ = terrain.options().side_slope;
   block_max_.assign(static_cast<std::size_t>(block_cols_) * block_rows_,
                     -std::numeric_limits<double>::infinity());
   for (int j = 0; j < rows_; ++j) {

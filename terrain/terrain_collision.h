@@ -47,7 +47,8 @@ class TerrainCollision {
   /// The field's uniform slope as a plane through grid vertex (0, 0): the height
   /// slope (x - x0) + side_slope (y - y0) [m] at W (x, y); 0 on a level field.
   double planeHeight(double x, double y) const {
-    return slope_ * (x - terrain_.x0_m()) + side_slope_ * (y - terrain_.y0_m());
+    const TerrainOptions& o = terrain_.options();
+    return o.slope * (x - terrain_.x0_m()) + o.side_slope * (y - terrain_.y0_m());
   }
   /// Highest point of the collision shape above planeHeight() over the W rectangle
   /// [x_lo, x_hi] x [y_lo, y_hi] [m], conservative: the maximum over whole blocks of the grid
@@ -63,7 +64,6 @@ class TerrainCollision {
   std::vector<float> heights_;
   int cols_ = 0, rows_ = 0;
   double spacing_m_ = 0.0;
-  double slope_ = 0.0, side_slope_ = 0.0;
   // Maximum height above the plane of each block of kBlock x kBlock grid cells (vertices on
   // block edges count in both blocks), for maxHeightAbovePlaneOver().
   static constexpr int kBlock = 2;
